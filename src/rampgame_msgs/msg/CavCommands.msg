@@ -1,0 +1,24 @@
+# Commands for step k from one agent host (a fleet process or a single agent), as parallel
+# arrays, on /cav_commands. The bridge applies each acceleration for exactly the next
+# simulation step. Entries also declare the V2V messages the agent sent at step k, so the
+# bridge can tell each recipient what it must wait for at the step the message is due.
+
+std_msgs/Header header          # stamp = simulation time of step k
+uint64 step                     # step id k these commands answer
+
+string[] vehicle_id             # commanded CAV
+float64[] acceleration          # m/s^2, held during the next step (the bridge clamps to [-5, 3])
+int8[] target_lane              # logical lane to change into, or NO_LANE_CHANGE
+uint8[] role                    # ROLE_* below, the CAV's current role (for logs and live view)
+
+# V2V declared as sent at step k (one entry per message)
+string[] v2v_sender
+string[] v2v_recipient
+uint8[] v2v_kind                # V2V_INVITATION or V2V_RESPONSE
+
+int8 NO_LANE_CHANGE = -128
+uint8 ROLE_FREE = 0
+uint8 ROLE_LEADER = 1
+uint8 ROLE_FOLLOWER = 2
+uint8 V2V_INVITATION = 0
+uint8 V2V_RESPONSE = 1

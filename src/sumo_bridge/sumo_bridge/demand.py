@@ -1,0 +1,176 @@
+"""Seeded traffic demand: Poisson departures split between mainline and ramp, driver types, CAVs.
+
+Three independent random streams are derived from the scenario seed, so that changing one
+input does not reshuffle the others (common random numbers across the paper's grid):
+departures (times, origin, lane), driver types, and CAV assignment. With the same seed a
+vehicle is a CAV at penetration 0.7 whenever it is one at 0.3.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from sumo_bridge.network import MAINLINE_IN_EDGE, MAINLINE_OUT_EDGE, MERGE_EDGE, RAMP_EDGE
+
+ORIGIN_MAINLINE = 0
+ORIGIN_RAMP = 1
+CAV_TYPE = "cav"
+_STREAM_DEPARTURES, _STREAM_DRIVERS, _STREAM_CAVS = 1, 2, 3
+
+
+@dataclass(frozen=True)
+class DriverTypeRange:
+    """Uniform ranges ``(low, high)`` of the legacy drivers' SUMO parameters."""
+
+    speed_factor: tuple[float, float] = (0.9, 1.1)
+    sigma: tuple[float, float] = (0.3, 0.7)
+    lc_cooperative: tuple[float, float] = (0.0, 1.0)
+    lc_assertive: tuple[float, float] = (1.0, 1.0)
+    lc_impatience: tuple[float, float] = (0.0, 0.0)
+
+    def __post_init__(self) -> None:
+        for name, (low, high) in self.__dict__.items():
+            if not (math.isfinite(low) and math.isfinite(high)) or low > high:
+                raise ValueError(f"drivers.{name} must be a finite range low <= high, got {(low, high)}")
+        if self.speed_factor[0] <= 0:
+            raise ValueError(f"drivers.speed_factor must be > 0, got {self.speed_factor}")
+        if not (0.0 <= self.sigma[0] and self.sigma[1] <= 1.0):
+            raise ValueError(f"drivers.sigma must lie in [0, 1], got {self.sigma}")
+        if not (0.0 <= self.lc_cooperative[0] and self.lc_cooperative[1] <= 1.0):
+            raise ValueError(f"drivers.lc_cooperative must lie in [0, 1], got {self.lc_cooperative}")
+
+
+@dataclass(frozen=True)
+class DemandSpec:
+    """Demand of one scenario: flow (veh/h) over ``duration`` s, its ramp share, CAV share."""
+
+    flow_veh_per_h: float = 3400.0
+    duration: float = 1800.0
+    ramp_share: float = 0.3
+    penetration: float = 0.0
+    seed: int = 1
+    ramp_depart_speed: float = 15.0
+    mainline_depart_speed: float = 20.0
+    driver_types: int = 20
+    drivers: DriverTypeRange = field(default_factory=DriverTypeRange)
+
+    def __post_init__(self) -> None:
+        if not math.isfinite(self.flow_veh_per_h) or self.flow_veh_per_h <= 0:
+            raise ValueError(f"demand.flow_veh_per_h must be > 0, got {self.flow_veh_per_h}")
+        if not math.isfinite(self.duration) or self.duration <= 0:
+            raise ValueError(f"demand.duration must be > 0 s, got {self.duration}")
+        if not 0.0 <= self.ramp_share <= 1.0:
+            raise ValueError(f"demand.ramp_share must lie in [0, 1], got {self.ramp_share}")
+        if not 0.0 <= self.penetration <= 1.0:
+            raise ValueError(f"demand.penetration must lie in [0, 1], got {self.penetration}")
+        if not 0 <= self.seed < 2 ** 31:
+            raise ValueError(f"demand.seed must lie in [0, 2^31), got {self.seed}")
+        if self.driver_types < 1:
+            raise ValueError(f"demand.driver_types must be >= 1, got {self.driver_types}")
+
+
+@dataclass(frozen=True)
+class Departure:
+    """One vehicle of the demand."""
+
+    vehicle_id: str
+    time: float
+    origin: int
+    depart_lane: int
+    depart_speed: float
+    type_id: str
+    is_cav: bool
+
+
+def _stream(seed: int, stream: int) -> np.random.Generator:
+    return np.random.default_rng(np.random.SeedSequence([seed, stream]))
+
+
+def departures(spec: DemandSpec, mainline_lanes: int) -> list[Departure]:
+    """Draw the scenario's vehicles, sorted by departure time (ties by id)."""
+    rng = _stream(spec.seed, _STREAM_DEPARTURES)
+    rate = spec.flow_veh_per_h / 3600.0
+    times: list[float] = []
+    t = rng.exponential(1.0 / rate)
+    while t < spec.duration:
+        times.append(t)
+        t += rng.exponential(1.0 / rate)
+    count = len(times)
+    on_ramp = rng.random(count) < spec.ramp_share
+    lanes = rng.integers(0, mainline_lanes, size=count)
+    type_index = _stream(spec.seed, _STREAM_DRIVERS).integers(0, spec.driver_types, size=count)
+    cav_draw = _stream(spec.seed, _STREAM_CAVS).random(count)
+    result = []
+    counters = {ORIGIN_MAINLINE: 0, ORIGIN_RAMP: 0}
+    for i, time in enumerate(times):
+        origin = ORIGIN_RAMP if on_ramp[i] else ORIGIN_MAINLINE
+        counters[origin] += 1
+        is_cav = bool(cav_draw[i] < spec.penetration)
+        prefix = "ramp" if origin == ORIGIN_RAMP else "main"
+        result.append(Departure(
+            vehicle_id=f"{prefix}.{counters[origin]}",
+            time=round(time, 2),
+            origin=origin,
+            depart_lane=0 if origin == ORIGIN_RAMP else int(lanes[i]),
+            depart_speed=spec.ramp_depart_speed if origin == ORIGIN_RAMP else spec.mainline_depart_speed,
+            type_id=CAV_TYPE if is_cav else f"driver{int(type_index[i])}",
+            is_cav=is_cav,
+        ))
+    return result
+
+
+@dataclass(frozen=True)
+class VehicleParameters:
+    """SUMO vType parameters shared by every vehicle (paper, Table 3)."""
+
+    accel: float = 3.0
+    decel: float = 5.0
+    emergency_decel: float = 9.0
+    tau: float = 1.0
+    min_gap: float = 5.0
+    max_speed: float = 20.0
+    length: float = 5.0
+    emission_class: str = "HBEFA4/PC_petrol_Euro-4"
+
+
+def driver_type_parameters(spec: DemandSpec) -> list[dict[str, float]]:
+    """The SUMO parameters of the ``spec.driver_types`` legacy driver types, drawn from the seed."""
+    rng = _stream(spec.seed, _STREAM_DRIVERS + 100)
+    d = spec.drivers
+    ranges = (("speedFactor", d.speed_factor), ("sigma", d.sigma), ("lcCooperative", d.lc_cooperative),
+              ("lcAssertive", d.lc_assertive), ("lcImpatience", d.lc_impatience))
+    return [{name: round(float(rng.uniform(*bounds)), 4) for name, bounds in ranges}
+            for _ in range(spec.driver_types)]
+
+
+def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departure], speed_limit: float) -> str:
+    """The SUMO route file: driver vTypes, the CAV vType, two routes and every vehicle.
+
+    A departure speed above a driver's desired speed (speed factor x limit) is capped to it,
+    since SUMO rejects a vehicle that departs faster than it may drive.
+    """
+    v = vehicles
+    common = (f'accel="{v.accel}" decel="{v.decel}" emergencyDecel="{v.emergency_decel}" tau="{v.tau}" '
+              f'minGap="{v.min_gap}" maxSpeed="{v.max_speed}" length="{v.length}" '
+              f'emissionClass="{v.emission_class}" carFollowModel="Krauss" laneChangeModel="LC2013"')
+    types = {f"driver{k}": params for k, params in enumerate(driver_type_parameters(spec))}
+    types[CAV_TYPE] = {"speedFactor": 1.0, "sigma": 0.0}
+    lines = ["<routes>"]
+    for type_id, params in types.items():
+        attrs = " ".join(f'{name}="{value}"' for name, value in params.items())
+        color = "1,0,0" if type_id == CAV_TYPE else "1,1,1"
+        lines.append(f'    <vType id="{type_id}" {common} {attrs} speedDev="0" color="{color}"/>')
+    lines.append(f'    <route id="mainline" edges="{MAINLINE_IN_EDGE} {MERGE_EDGE} {MAINLINE_OUT_EDGE}"/>')
+    lines.append(f'    <route id="ramp" edges="{RAMP_EDGE} {MERGE_EDGE} {MAINLINE_OUT_EDGE}"/>')
+    for dep in deps:
+        route = "ramp" if dep.origin == ORIGIN_RAMP else "mainline"
+        desired = min(v.max_speed, types[dep.type_id]["speedFactor"] * speed_limit)
+        lines.append(
+            f'    <vehicle id="{dep.vehicle_id}" type="{dep.type_id}" route="{route}" depart="{dep.time:.2f}" '
+            f'departLane="{dep.depart_lane}" departPos="base" '
+            f'departSpeed="{min(dep.depart_speed, desired):.2f}"/>')
+    lines.append("</routes>")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,67 @@
+"""The bootstrapped workspace: installed executables start, the bootstrap is idempotent."""
+
+from __future__ import annotations
+
+import ast
+import os
+import subprocess
+from pathlib import Path
+
+import pytest
+
+from conftest import REPO
+
+PACKAGES = ["rampgame_cav", "sumo_bridge", "rampgame_bringup"]
+
+
+def _declared_executables() -> list[tuple[str, str]]:
+    """(package, executable) for every console script declared in a package's setup.py."""
+    found = []
+    for package in PACKAGES:
+        tree = ast.parse((REPO / "src" / package / "setup.py").read_text())
+        for node in ast.walk(tree):
+            if isinstance(node, ast.Dict):
+                for key, value in zip(node.keys, node.values):
+                    if isinstance(key, ast.Constant) and key.value == "console_scripts":
+                        for item in value.elts:
+                            found.append((package, item.value.split("=")[0].strip()))
+    return found
+
+
+EXECUTABLES = _declared_executables()
+
+
+def test_some_executables_are_declared():
+    assert ("rampgame_bringup", "rampgame") in EXECUTABLES
+
+
+@pytest.mark.parametrize("package,executable", EXECUTABLES, ids=lambda v: str(v))
+def test_installed_executable_starts_with_help(package, executable):
+    path = REPO / "ros_ws" / "install" / package / "lib" / package / executable
+    assert path.is_file() and os.access(path, os.X_OK), f"{path} not installed"
+    result = subprocess.run([str(path), "--help"], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert "usage" in (result.stdout + result.stderr).lower()
+
+
+def _tree_state(root: Path) -> dict[str, tuple[int, int]]:
+    return {str(p.relative_to(root)): (p.stat().st_mtime_ns, p.stat().st_size)
+            for p in root.rglob("*") if p.is_file() and not p.is_symlink()}
+
+
+def test_bootstrap_is_idempotent():
+    install = REPO / "ros_ws" / "install"
+    before = _tree_state(install)
+    result = subprocess.run([str(REPO / "scripts" / "bootstrap.sh")], capture_output=True, text=True,
+                            timeout=600)
+    assert result.returncode == 0, result.stderr
+    assert "requirements up to date" in result.stderr
+    assert "ros_ws up to date" in result.stderr
+    assert _tree_state(install) == before
+
+
+def test_workspace_imports_in_a_clean_interpreter():
+    code = "import rclpy, libsumo; from rampgame_msgs.msg import *; print(libsumo.getVersion()[1])"
+    result = subprocess.run(["python", "-c", code], capture_output=True, text=True, timeout=60)
+    assert result.returncode == 0, result.stderr
+    assert "SUMO 1.28.0" in result.stdout
