@@ -14,5 +14,6 @@ float64[] speed                 # m/s, sender's speed
 float64[] acceleration          # m/s^2, sender's current acceleration
 float64[] length                # m, sender's length
 uint8[] origin                  # sender's VehicleStates.ORIGIN_*
+int8[] lane                     # sender's logical lane (VehicleStates.lane)
 float64[] cost_lead             # sender's cost of being the leader against the recipient (Eq. 7/8), NaN if unknown
 float64[] cost_follow           # sender's cost of being the follower against the recipient, NaN if unknown

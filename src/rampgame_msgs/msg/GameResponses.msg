@@ -12,5 +12,6 @@ float64[] speed                 # m/s
 float64[] acceleration          # m/s^2
 float64[] length                # m
 uint8[] origin                  # sender's VehicleStates.ORIGIN_*
+int8[] lane                     # sender's logical lane (VehicleStates.lane)
 float64[] cost_lead             # sender's cost of leading the recipient, NaN if unknown
 float64[] cost_follow           # sender's cost of following the recipient, NaN if unknown

@@ -1,0 +1,133 @@
+"""Every parameter of the game-theory merging strategy, typed and validated in one place.
+
+Defaults are the paper's (Table 3: desired speed 20 m/s, acceleration range -5..3 m/s^2,
+desired time gap 1 s, low-speed minimum gap 5 m; t_h = 3 s from the 3-second rule) and,
+where the paper is silent, the choices documented in docs/algorithm.md.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+D2E_MODES = ("predicted", "current")
+COMPETITOR_MODELS = ("constant_speed", "complementary")
+
+
+@dataclass(frozen=True)
+class StrategyConfig:
+    """Parameters of :class:`~rampgame_cav.strategy.pipeline.GameTheoryStrategy` (SI units)."""
+
+    # vehicle limits and targets (Table 3)
+    desired_speed: float = 20.0          # m/s
+    accel_min: float = -5.0              # m/s^2
+    accel_max: float = 3.0               # m/s^2
+    time_gap: float = 1.0                # s, desired time gap t_g of Eq. 1
+    min_gap: float = 5.0                 # m, low-speed minimum gap (bumper to bumper)
+    # consensus car following (Eq. 1) and free-road speed tracking
+    consensus_k: float = 0.5             # 1/s^2, k_ij (a_ij = 1 for a followed vehicle)
+    consensus_gamma: float = 2.5         # s, gamma_i
+    speed_gain: float = 0.5              # 1/s, free-road tracking of desired_speed
+    # conflict prediction (Eq. 2)
+    conflict_horizon: float = 2.0        # s, projection horizon (the paper's literal value: one step)
+    safe_distance: float = 5.0           # m, D_safe at standstill
+    safe_distance_time_gap: float = 1.0  # s, D_safe grows by this times the ego speed
+    conflict_include_lengths: bool = True  # D_safe measured bumper to bumper (False: front to front)
+    # costs (Eq. 3-8)
+    headway_threshold: float = 3.0       # s, t_h of Eq. 4-5 (3-second rule)
+    cost_horizon: float = 1.0            # s, the Delta t over which an action's outcome is predicted
+    speed_floor: float = 1.0             # m/s, lower bound of speeds used as divisors
+    d2e_mode: str = "predicted"          # Eq. 5 on the predicted ("predicted") or present state ("current")
+    legacy_competitor_model: str = "constant_speed"  # what a legacy competitor is assumed to do
+    # lane changes (conflict avoidance and merging)
+    lane_change_min_gap: float = 5.0     # m, minimum gap to the target lane's leader and follower
+    lane_change_time_gap: float = 0.5    # s, the gap must also exceed this times the follower's speed
+    lane_change_min_ttc: float = 4.0     # s, minimum TTC to the target lane's leader and follower
+    # end of the merging zone
+    zone_end_margin: float = 2.0         # m, a ramp vehicle that cannot merge stops this far before the end
+    comfortable_decel: float = 3.0       # m/s^2, braking for the end of the zone starts at this level
+    # V2V (player identification and the cooperative game)
+    identification_timeout_steps: int = 5  # silence for this many steps after an invitation: legacy
+    cooperative_info_max_age_steps: int = 10  # shared costs older than this are not used
+
+    def __post_init__(self) -> None:
+        for f in fields(self):
+            value = getattr(self, f.name)
+            if f.type == "float" and (isinstance(value, bool) or not isinstance(value, (int, float))
+                                      or not math.isfinite(value)):
+                raise ValueError(f"strategy.{f.name} must be a finite number, got {value!r}")
+            if f.type == "int" and (isinstance(value, bool) or not isinstance(value, int)):
+                raise ValueError(f"strategy.{f.name} must be an integer, got {value!r}")
+            if f.type == "bool" and not isinstance(value, bool):
+                raise ValueError(f"strategy.{f.name} must be true or false, got {value!r}")
+        positive = ("desired_speed", "accel_max", "consensus_k", "speed_gain", "conflict_horizon",
+                    "headway_threshold", "cost_horizon", "speed_floor", "comfortable_decel")
+        for name in positive:
+            if getattr(self, name) <= 0:
+                raise ValueError(f"strategy.{name} must be > 0, got {getattr(self, name)}")
+        non_negative = ("time_gap", "min_gap", "consensus_gamma", "safe_distance", "safe_distance_time_gap",
+                        "lane_change_min_gap", "lane_change_time_gap", "lane_change_min_ttc", "zone_end_margin")
+        for name in non_negative:
+            if getattr(self, name) < 0:
+                raise ValueError(f"strategy.{name} must be >= 0, got {getattr(self, name)}")
+        if self.accel_min >= 0:
+            raise ValueError(f"strategy.accel_min must be < 0, got {self.accel_min}")
+        if self.comfortable_decel > -self.accel_min:
+            raise ValueError(f"strategy.comfortable_decel must be <= -accel_min ({-self.accel_min}), "
+                             f"got {self.comfortable_decel}")
+        if self.d2e_mode not in D2E_MODES:
+            raise ValueError(f"strategy.d2e_mode must be one of {D2E_MODES}, got {self.d2e_mode!r}")
+        if self.legacy_competitor_model not in COMPETITOR_MODELS:
+            raise ValueError(f"strategy.legacy_competitor_model must be one of {COMPETITOR_MODELS}, "
+                             f"got {self.legacy_competitor_model!r}")
+        if self.identification_timeout_steps < 1:
+            raise ValueError(f"strategy.identification_timeout_steps must be >= 1, "
+                             f"got {self.identification_timeout_steps}")
+        if self.cooperative_info_max_age_steps < 1:
+            raise ValueError(f"strategy.cooperative_info_max_age_steps must be >= 1, "
+                             f"got {self.cooperative_info_max_age_steps}")
+
+    @classmethod
+    def from_mapping(cls, values: Mapping[str, Any]) -> "StrategyConfig":
+        """Build from a mapping of parameter names; an unknown name is a ``ValueError``."""
+        known = {f.name: f for f in fields(cls)}
+        unknown = sorted(set(values) - set(known))
+        if unknown:
+            raise ValueError(f"unknown strategy parameter(s) {unknown}; known: {sorted(known)}")
+        converted = {}
+        for name, value in values.items():
+            # YAML writes 3 for 3.0: accept integers for float parameters
+            if known[name].type == "float" and isinstance(value, int) and not isinstance(value, bool):
+                value = float(value)
+            converted[name] = value
+        return cls(**converted)
+
+    @classmethod
+    def from_yaml(cls, path: Path | str) -> "StrategyConfig":
+        """Load from a YAML file: a plain mapping, or a ROS 2 parameter file whose
+        ``/**: ros__parameters:`` holds a ``strategy:`` mapping."""
+        try:
+            data = yaml.safe_load(Path(path).read_text()) or {}
+        except OSError as error:
+            raise ValueError(f"cannot read strategy config {path}: {error.strerror}") from error
+        except yaml.YAMLError as error:
+            raise ValueError(f"malformed strategy config {path}: {error}") from error
+        if not isinstance(data, dict):
+            raise ValueError(f"strategy config {path} must hold a mapping")
+        if "/**" in data:
+            data = (data["/**"] or {}).get("ros__parameters", {}).get("strategy", {})
+        return cls.from_mapping(data)
+
+    def replace(self, **changes: Any) -> "StrategyConfig":
+        """A copy with some parameters changed (validated again)."""
+        return dataclasses.replace(self, **changes)
+
+    def as_dict(self) -> dict[str, Any]:
+        """Parameter name -> value, e.g. for a ROS parameter file or a results record."""
+        return dataclasses.asdict(self)

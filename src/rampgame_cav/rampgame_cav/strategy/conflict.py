@@ -1,0 +1,83 @@
+"""Module 1, conflict prediction (paper, Eq. 2 and Figure 2).
+
+Ramp vehicles and mainline right-lane vehicles are already on one longitudinal axis (the
+merge frame). The ego and each detected vehicle are projected forward at constant speed
+over the horizon; a vehicle that comes within the safe distance of the ego at any time in
+the horizon is a potential conflict.
+"""
+
+from __future__ import annotations
+
+from rampgame_cav.strategy.config import StrategyConfig
+from rampgame_cav.strategy.model import LANE_RAMP, Detection, EgoState, Geometry
+
+
+def safe_distance(config: StrategyConfig, ego_speed: float) -> float:
+    """D_safe of Eq. 2: ``safe_distance`` plus ``safe_distance_time_gap`` times the ego speed."""
+    return config.safe_distance + config.safe_distance_time_gap * ego_speed
+
+
+def is_potential_conflict(config: StrategyConfig, ego_speed: float, ego_length: float,
+                          other_distance: float, other_speed: float, other_length: float) -> bool:
+    """Eq. 2 over the horizon ``config.conflict_horizon``.
+
+    The paper's test at the end of the horizon, ``v_i dt + D <= v_j dt + d_ij`` (other stays
+    ahead) or ``v_i dt - D >= v_j dt + d_ij`` (other stays behind), is applied at both ends of
+    the horizon: with constant speeds the relative position is linear in time, so the other
+    vehicle avoids the band around the ego for the whole horizon exactly when it is on the same
+    side of the band at both ends. With ``conflict_include_lengths`` the band is measured bumper
+    to bumper (the leader's length is added on the side it occupies).
+    """
+    d_safe = safe_distance(config, ego_speed)
+    ahead_bound = d_safe + (other_length if config.conflict_include_lengths else 0.0)
+    behind_bound = -d_safe - (ego_length if config.conflict_include_lengths else 0.0)
+    later = other_distance + (other_speed - ego_speed) * config.conflict_horizon
+    stays_ahead = other_distance >= ahead_bound and later >= ahead_bound
+    stays_behind = other_distance <= behind_bound and later <= behind_bound
+    return not (stays_ahead or stays_behind)
+
+
+def is_unmerged_ramp(lane: int, s: float, geometry: Geometry) -> bool:
+    """A vehicle on the ramp or the acceleration lane that still has to merge."""
+    return lane == LANE_RAMP and s < geometry.merge_zone_length
+
+
+def is_mainline_right(lane: int, s: float, geometry: Geometry) -> bool:
+    """A vehicle in the mainline's right lane upstream of the end of the merging zone."""
+    return lane == 0 and s < geometry.merge_zone_length
+
+
+def plays_merging_games(ego: EgoState, geometry: Geometry) -> bool:
+    """Whether the ego is where merging games happen (unmerged ramp, or mainline right lane)."""
+    return is_unmerged_ramp(ego.lane, ego.s, geometry) or is_mainline_right(ego.lane, ego.s, geometry)
+
+
+def is_game_pair(ego: EgoState, other_lane: int, other_s: float, geometry: Geometry) -> bool:
+    """Whether the ego and another vehicle compete for the same merge (one ramp, one mainline)."""
+    if is_unmerged_ramp(ego.lane, ego.s, geometry):
+        return is_mainline_right(other_lane, other_s, geometry)
+    if is_mainline_right(ego.lane, ego.s, geometry):
+        return is_unmerged_ramp(other_lane, other_s, geometry)
+    return False
+
+
+def find_conflicts(config: StrategyConfig, ego: EgoState, detections: tuple[Detection, ...],
+                   geometry: Geometry) -> list[Detection]:
+    """The conflict list: detected competitors (Eq. 2) of the ego's merge, nearest first."""
+    if is_unmerged_ramp(ego.lane, ego.s, geometry):
+        competes = is_mainline_right
+    elif is_mainline_right(ego.lane, ego.s, geometry):
+        competes = is_unmerged_ramp
+    else:
+        return []
+    conflicts = [d for d in detections
+                 if competes(d.lane, ego.s + d.distance, geometry)
+                 and is_potential_conflict(config, ego.speed, ego.length, d.distance,
+                                           max(0.0, ego.speed + d.range_rate), d.length)]
+    if len(conflicts) > 1:
+        conflicts.sort(key=_nearest_first)
+    return conflicts
+
+
+def _nearest_first(d: Detection) -> tuple[float, str]:
+    return abs(d.distance), d.track_id

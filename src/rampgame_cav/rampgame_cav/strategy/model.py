@@ -1,0 +1,184 @@
+"""Plain records that flow into and out of a merging strategy (no ROS, no SUMO).
+
+Frame: the one-dimensional merge frame, ``s`` along the travel direction with the merge
+point (start of the merging zone) at 0. Ramp vehicles and mainline vehicles live on the same
+axis, which is the paper's projection of both roads onto one longitudinal axis (Figure 2).
+Lanes: ``LANE_RAMP`` (-1) for the on-ramp and acceleration lane, 0..n-1 for the mainline
+lanes counted from the right.
+
+The per-step records are plain slotted dataclasses, not frozen ones (a frozen dataclass
+costs four times as much to build, and decide() builds many): treat them as values and do
+not mutate one after it is made.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from enum import IntEnum
+
+LANE_RAMP = -1
+
+
+class Origin(IntEnum):
+    """Where a vehicle entered the study section (values match VehicleStates.ORIGIN_*)."""
+
+    MAINLINE = 0
+    RAMP = 1
+
+
+class Role(IntEnum):
+    """A player's role in a game (values match CavCommands.ROLE_*)."""
+
+    FREE = 0
+    LEADER = 1
+    FOLLOWER = 2
+
+
+class GameType(IntEnum):
+    """Kinds of two-player games (values match GameDecision.GAME_*)."""
+
+    NON_COOPERATIVE = 0
+    COOPERATIVE = 1
+
+
+class V2VKind(IntEnum):
+    """V2V message kinds (values match CavCommands.V2V_*)."""
+
+    INVITATION = 0
+    RESPONSE = 1
+
+
+def _require_finite(owner: str, **values: float) -> None:
+    for name, value in values.items():
+        if not math.isfinite(value):
+            raise ValueError(f"{owner}.{name} must be finite, got {value}")
+
+
+@dataclass(slots=True)
+class EgoState:
+    """The ego vehicle's own state (its odometry)."""
+
+    vehicle_id: str
+    origin: Origin
+    lane: int
+    s: float             # m, front bumper in the merge frame
+    speed: float         # m/s
+    acceleration: float  # m/s^2
+    length: float        # m
+
+    def __post_init__(self) -> None:
+        _require_finite("ego", s=self.s, speed=self.speed, acceleration=self.acceleration, length=self.length)
+        if self.speed < 0:
+            raise ValueError(f"ego.speed must be >= 0, got {self.speed}")
+        if self.length <= 0:
+            raise ValueError(f"ego.length must be > 0, got {self.length}")
+
+
+@dataclass(slots=True)
+class Detection:
+    """One radar return: a detected vehicle relative to the ego."""
+
+    track_id: str
+    lane: int
+    distance: float    # m, detected front bumper minus ego front bumper (> 0: ahead)
+    range_rate: float  # m/s, detected speed minus ego speed
+    length: float      # m
+
+    def __post_init__(self) -> None:
+        _require_finite("detection", distance=self.distance, range_rate=self.range_rate, length=self.length)
+        if self.length <= 0:
+            raise ValueError(f"detection.length must be > 0, got {self.length}")
+
+
+@dataclass(slots=True)
+class V2VMessage:
+    """A V2V message (invitation or response) as delivered to its recipient."""
+
+    kind: V2VKind
+    sender: str
+    recipient: str
+    sent_step: int
+    s: float
+    speed: float
+    acceleration: float
+    length: float
+    origin: Origin
+    lane: int
+    cost_lead: float    # sender's cost of leading the recipient; NaN when it has none
+    cost_follow: float  # sender's cost of following the recipient; NaN when it has none
+
+    def __post_init__(self) -> None:
+        _require_finite("v2v", s=self.s, speed=self.speed, acceleration=self.acceleration, length=self.length)
+        for name in ("cost_lead", "cost_follow"):
+            value = getattr(self, name)
+            if math.isinf(value) or (not math.isnan(value) and value < 0):
+                raise ValueError(f"v2v.{name} must be a cost >= 0 or NaN, got {value}")
+        if self.sent_step < 0:
+            raise ValueError(f"v2v.sent_step must be >= 0, got {self.sent_step}")
+
+    @property
+    def has_costs(self) -> bool:
+        """Whether the sender shared both of its costs for the pair's game."""
+        return not (math.isnan(self.cost_lead) or math.isnan(self.cost_follow))
+
+
+@dataclass(frozen=True)
+class Geometry:
+    """The scenario geometry a CAV knows (from the map)."""
+
+    merge_zone_length: float = 89.0  # m, the merging zone spans s in [0, merge_zone_length)
+    mainline_lanes: int = 2
+    step_length: float = 0.02        # s
+
+    def __post_init__(self) -> None:
+        _require_finite("geometry", merge_zone_length=self.merge_zone_length, step_length=self.step_length)
+        if self.merge_zone_length <= 0 or self.step_length <= 0 or self.mainline_lanes < 1:
+            raise ValueError(f"invalid geometry {self}")
+
+
+@dataclass(slots=True)
+class Observation:
+    """Everything one CAV knows at one step: the input of ``decide``."""
+
+    step: int
+    ego: EgoState
+    detections: tuple[Detection, ...] = ()
+    v2v: tuple[V2VMessage, ...] = ()
+    geometry: Geometry = field(default_factory=Geometry)
+
+
+@dataclass(slots=True)
+class OutgoingV2V:
+    """A V2V message the ego sends at this step (the channel adds sender state and step)."""
+
+    kind: V2VKind
+    recipient: str
+    cost_lead: float
+    cost_follow: float
+
+
+@dataclass(slots=True)
+class GameRecord:
+    """One two-player game as the ego played it (for analysis; mirrors GameDecision.msg)."""
+
+    competitor: str
+    game_type: GameType
+    role: Role
+    ego_cost_lead: float
+    ego_cost_follow: float
+    competitor_cost_lead: float
+    competitor_cost_follow: float
+    acceleration_lead: float
+    acceleration_follow: float
+
+
+@dataclass(slots=True)
+class Decision:
+    """The output of ``decide``: the command and what to send and record."""
+
+    acceleration: float                 # m/s^2, within the configured range
+    target_lane: int | None = None      # lane to change into, or None
+    role: Role = Role.FREE
+    outgoing: tuple[OutgoingV2V, ...] = ()
+    games: tuple[GameRecord, ...] = ()

@@ -1,0 +1,195 @@
+"""The game-theory merging strategy: the six modules of the paper's Figure 1 in one ``decide``.
+
+One :class:`GameTheoryStrategy` per CAV; it keeps that vehicle's V2V memory between steps
+and reads nothing but the :class:`~rampgame_cav.strategy.model.Observation` it is given.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+from rampgame_cav.strategy.config import StrategyConfig
+from rampgame_cav.strategy.conflict import find_conflicts, is_game_pair, is_unmerged_ramp, plays_merging_games
+from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_acceleration,
+                                             speed_tracking_acceleration, stop_before_acceleration)
+from rampgame_cav.strategy.costs import cost_mainline, cost_ramp, mobility, predicted, risk_1, risk_d2e
+from rampgame_cav.strategy.game import solve_cooperative, solve_non_cooperative
+from rampgame_cav.strategy.lanes import is_lane_change_safe, neighbours
+from rampgame_cav.strategy.model import (LANE_RAMP, Decision, Detection, EgoState, GameRecord, GameType,
+                                         Observation, Origin, OutgoingV2V, Role, V2VKind, V2VMessage)
+from rampgame_cav.strategy.players import PlayerKind, PlayerRegistry
+
+NAN = math.nan
+
+
+@dataclass(slots=True)
+class Competitor:
+    """A competitor's state as the ego knows it now."""
+
+    track_id: str
+    lane: int
+    s: float             # m
+    speed: float         # m/s
+    acceleration: float  # m/s^2 (0 when unknown: radar measures no acceleration)
+    length: float        # m
+
+
+class GameTheoryStrategy:
+    """The paper's decentralized strategy for one CAV (a ``MergingStrategy``)."""
+
+    name = "game_theory"
+
+    def __init__(self, config: StrategyConfig | None = None) -> None:
+        self.config = config or StrategyConfig()
+        self.players = PlayerRegistry(self.config.identification_timeout_steps,
+                                      self.config.cooperative_info_max_age_steps)
+
+    def decide(self, observation: Observation) -> Decision:
+        """Run modules 1-6 for one step: the command, the V2V to send and the games played."""
+        cfg, ego, geometry, step = self.config, observation.ego, observation.geometry, observation.step
+        detections = observation.detections
+        for message in observation.v2v:
+            self.players.receive(message)
+        self.players.forget_old(step)
+        base = self._lane_acceleration(ego, detections, ego.lane)
+        if not plays_merging_games(ego, geometry):
+            return Decision(clamp_acceleration(cfg, base), outgoing=_responses(observation, set()))
+
+        # Module 1: the conflict list; CAVs that invited the ego to their game join it
+        competitors = [_from_detection(ego, d) for d in find_conflicts(cfg, ego, detections, geometry)]
+        playing = {c.track_id for c in competitors}
+        for message in observation.v2v:
+            if message.kind == V2VKind.INVITATION and message.sender not in playing:
+                if is_game_pair(ego, message.lane, message.s, geometry):
+                    competitors.append(Competitor(message.sender, message.lane, message.s, message.speed,
+                                                  message.acceleration, message.length))
+                    playing.add(message.sender)
+
+        # Module 2: conflict avoidance, a mainline vehicle changes lanes instead of playing
+        if competitors and ego.lane == 0 and geometry.mainline_lanes >= 2 \
+                and is_lane_change_safe(cfg, ego, detections, 1):
+            a = min(base, self._lane_acceleration(ego, detections, 1))
+            return Decision(clamp_acceleration(cfg, a), target_lane=1, outgoing=_responses(observation, set()))
+
+        # Modules 3-5: identify each player, form and solve its game
+        acceleration = base
+        outgoing: list[OutgoingV2V] = []
+        games: list[GameRecord] = []
+        for competitor in competitors:
+            kind = self.players.kind(competitor.track_id, step)
+            record, cost_lead, cost_follow = self._play(ego, competitor, kind, base, step, geometry.step_length,
+                                                        geometry.merge_zone_length)
+            games.append(record)
+            if record.role == Role.FOLLOWER:
+                acceleration = min(acceleration, record.acceleration_follow)
+            if kind != PlayerKind.LEGACY:
+                outgoing.append(OutgoingV2V(V2VKind.INVITATION, competitor.track_id, cost_lead, cost_follow))
+                self.players.record_sent(competitor.track_id, step, ego.s, cost_lead, cost_follow)
+        outgoing.extend(_responses(observation, playing))
+
+        # Module 6: merge when the gap is safe, otherwise do not run past the end of the zone
+        target_lane = None
+        if is_unmerged_ramp(ego.lane, ego.s, geometry):
+            if ego.s >= 0.0 and is_lane_change_safe(cfg, ego, detections, 0):
+                target_lane = 0
+                acceleration = min(acceleration, self._lane_acceleration(ego, detections, 0))
+            else:
+                acceleration = min(acceleration, stop_before_acceleration(
+                    cfg, ego.speed, geometry.merge_zone_length - ego.s))
+        role = Role.FREE
+        if games:
+            role = Role.FOLLOWER if any(g.role == Role.FOLLOWER for g in games) else Role.LEADER
+        return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), tuple(games))
+
+    def _lane_acceleration(self, ego: EgoState, detections: tuple[Detection, ...], lane: int) -> float:
+        """Speed tracking, limited by consensus following (Eq. 1) of the nearest leader in ``lane``."""
+        cfg = self.config
+        a = speed_tracking_acceleration(cfg, ego.speed)
+        leader, _ = neighbours(detections, lane)
+        if leader is not None:
+            a = min(a, consensus_acceleration(cfg, ego.s, ego.speed, ego.s + leader.distance,
+                                              max(0.0, ego.speed + leader.range_rate), leader.length))
+        return a
+
+    def _play(self, ego: EgoState, competitor: Competitor, kind: PlayerKind, base: float, step: int,
+              step_length: float, zone_end: float) -> tuple[GameRecord, float, float]:
+        """Module 4 (actions and costs) and module 5 (solution) of one game.
+
+        Returns the record and the ego's present costs of leading and following (to share).
+        """
+        cfg = self.config
+        shared_state = self._fresh_state(competitor.track_id, step) if kind == PlayerKind.CAV else None
+        if shared_state is not None:
+            # follow the state the CAV shared, tau = its age (Eq. 1); it also tells its acceleration
+            delay = (step - shared_state.sent_step) * step_length
+            a_follow = consensus_acceleration(cfg, ego.s, ego.speed, shared_state.s, shared_state.speed,
+                                              shared_state.length, delay)
+            competitor_acceleration = shared_state.acceleration
+        else:
+            a_follow = consensus_acceleration(cfg, ego.s, ego.speed, competitor.s, competitor.speed,
+                                              competitor.length)
+            competitor_acceleration = competitor.acceleration
+        a_lead, a_follow = clamp_acceleration(cfg, base), clamp_acceleration(cfg, a_follow)
+
+        # what the competitor is assumed to do in the complementary role
+        if kind == PlayerKind.CAV or cfg.legacy_competitor_model == "complementary":
+            c_follow = clamp_acceleration(cfg, consensus_acceleration(
+                cfg, competitor.s, competitor.speed, ego.s, ego.speed, ego.length))
+        else:
+            c_follow = 0.0
+        c_lead = competitor_acceleration if kind == PlayerKind.CAV else 0.0
+
+        cost_lead, cost_follow = self._action_costs(ego, competitor, a_lead, a_follow, c_lead, c_follow, zone_end)
+
+        shared = self.players.shared_costs(competitor.track_id, step) if kind == PlayerKind.CAV else None
+        if shared is None:
+            role = solve_non_cooperative(cost_lead, cost_follow)
+            record = GameRecord(competitor.track_id, GameType.NON_COOPERATIVE, role, cost_lead, cost_follow,
+                                NAN, NAN, a_lead, a_follow)
+        else:
+            role = solve_cooperative(ego.vehicle_id, competitor.track_id, shared.ego_s, shared.competitor_s,
+                                     shared.ego_cost_lead, shared.ego_cost_follow,
+                                     shared.competitor_cost_lead, shared.competitor_cost_follow)
+            record = GameRecord(competitor.track_id, GameType.COOPERATIVE, role, shared.ego_cost_lead,
+                                shared.ego_cost_follow, shared.competitor_cost_lead, shared.competitor_cost_follow,
+                                a_lead, a_follow)
+        return record, cost_lead, cost_follow
+
+    def _action_costs(self, ego: EgoState, competitor: Competitor, a_lead: float, a_follow: float,
+                      c_lead: float, c_follow: float, zone_end: float) -> tuple[float, float]:
+        """The ego's costs of leading and following (Eq. 7 or 8) on the predicted states."""
+        cfg = self.config
+        horizon = cfg.cost_horizon
+        ego_leading = predicted(ego.s, ego.speed, a_lead, horizon)
+        ego_following = predicted(ego.s, ego.speed, a_follow, horizon)
+        competitor_following = predicted(competitor.s, competitor.speed, c_follow, horizon)
+        competitor_leading = predicted(competitor.s, competitor.speed, c_lead, horizon)
+        risk_lead = risk_1(cfg, ego_leading[0], ego_leading[1], ego.length, *competitor_following)
+        risk_follow = risk_1(cfg, competitor_leading[0], competitor_leading[1], competitor.length, *ego_following)
+        mobility_lead = mobility(cfg, ego.speed, ego_leading[1])
+        mobility_follow = mobility(cfg, ego.speed, ego_following[1])
+        if not (ego.origin == Origin.RAMP and ego.lane == LANE_RAMP):
+            return cost_mainline(risk_lead, mobility_lead), cost_mainline(risk_follow, mobility_follow)
+        if cfg.d2e_mode == "predicted":
+            d2e_lead = risk_d2e(cfg, *ego_leading, zone_end)
+            d2e_follow = risk_d2e(cfg, *ego_following, zone_end)
+        else:
+            d2e_lead = d2e_follow = risk_d2e(cfg, ego.s, ego.speed, zone_end)
+        return cost_ramp(risk_lead, d2e_lead, mobility_lead), cost_ramp(risk_follow, d2e_follow, mobility_follow)
+
+    def _fresh_state(self, track_id: str, step: int) -> V2VMessage | None:
+        latest = self.players.latest.get(track_id)
+        if latest is None or step - latest.sent_step > self.config.cooperative_info_max_age_steps:
+            return None
+        return latest
+
+
+def _from_detection(ego: EgoState, d: Detection) -> Competitor:
+    return Competitor(d.track_id, d.lane, ego.s + d.distance, max(0.0, ego.speed + d.range_rate), 0.0, d.length)
+
+
+def _responses(observation: Observation, playing: set[str]) -> list[OutgoingV2V]:
+    """Responses to invitations from CAVs the ego does not play against (nothing to share)."""
+    return [OutgoingV2V(V2VKind.RESPONSE, m.sender, NAN, NAN) for m in observation.v2v
+            if m.kind == V2VKind.INVITATION and m.sender not in playing]

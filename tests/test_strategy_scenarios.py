@@ -1,0 +1,121 @@
+"""Scenario-level behaviour of the strategy in a kinematic world (no SUMO)."""
+
+from __future__ import annotations
+
+import math
+
+from rampgame_cav.sandbox import Vehicle, World
+from rampgame_cav.strategy import (LANE_RAMP, Detection, EgoState, GameTheoryStrategy, GameType, Geometry,
+                                   Observation, Origin, Role, StrategyConfig)
+from rampgame_cav.strategy.game import solve_non_cooperative
+
+ONE_LANE = Geometry(mainline_lanes=1)
+
+
+def _pair_roles_by_step(world: World, a: str, b: str, game_type: GameType) -> dict[int, tuple[Role, Role]]:
+    roles: dict[int, dict[str, Role]] = {}
+    for step, ego, record in world.games:
+        if record.game_type == game_type and {ego, record.competitor} == {a, b}:
+            roles.setdefault(step, {})[ego] = record.role
+    return {step: (r[a], r[b]) for step, r in roles.items() if len(r) == 2}
+
+
+def test_two_cavs_arriving_together_agree_and_merge_safely():
+    world = World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -100.0, 18.0, True),
+                   Vehicle("main.1", Origin.MAINLINE, 0, -103.0, 18.0, True)], geometry=ONE_LANE)
+    min_gap = math.inf
+    gap_at_merge = None
+    for _ in range(round(12.0 / 0.02)):
+        was_unmerged = world.by_id("ramp.1").lane == LANE_RAMP
+        world.advance()
+        ramp, main = world.by_id("ramp.1"), world.by_id("main.1")
+        if ramp.lane == 0:
+            min_gap = min(min_gap, world.min_gap_same_lane())
+            if was_unmerged:
+                gap_at_merge = abs(ramp.s - main.s) - 5.0
+    roles = _pair_roles_by_step(world, "ramp.1", "main.1", GameType.COOPERATIVE)
+    assert len(roles) > 100, "the CAVs never played a cooperative game"
+    assert all({r, m} == {Role.LEADER, Role.FOLLOWER} for r, m in roles.values())
+    ramp = world.by_id("ramp.1")
+    assert ramp.lane == 0 and 0.0 <= ramp.merged_at < world.geometry.merge_zone_length
+    assert gap_at_merge is not None and gap_at_merge >= StrategyConfig().lane_change_min_gap
+    assert min_gap > 5.0
+
+
+def test_ramp_cav_plays_table_1_against_a_legacy_vehicle():
+    # a faster legacy vehicle 10 m ahead of the ramp CAV: leading would need an overtaking
+    # (negative predicted gap, cost 1.29); following costs 0.81 -> the CAV yields
+    world = World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -80.0, 18.0, True),
+                   Vehicle("main.1", Origin.MAINLINE, 0, -70.0, 20.0, False)], geometry=ONE_LANE)
+    world.run(0.5)
+    records = [g for _, ego, g in world.games if ego == "ramp.1"]
+    assert records and all(g.game_type == GameType.NON_COOPERATIVE for g in records)
+    for g in records:
+        assert g.role == solve_non_cooperative(g.ego_cost_lead, g.ego_cost_follow)
+        assert math.isnan(g.competitor_cost_lead)
+    assert records[0].role == Role.FOLLOWER
+    assert world.by_id("ramp.1").acceleration < 0  # yields
+
+
+def test_ramp_cav_leads_a_legacy_vehicle_it_is_well_ahead_of():
+    world = World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -60.0, 20.0, True),
+                   Vehicle("main.1", Origin.MAINLINE, 0, -78.0, 18.0, False)], geometry=ONE_LANE)
+    world.run(0.2)
+    records = [g for _, ego, g in world.games if ego == "ramp.1"]
+    assert records and records[0].role == Role.LEADER
+    assert records[0].ego_cost_lead < records[0].ego_cost_follow
+
+
+def test_mainline_cav_with_a_free_left_lane_changes_lanes_instead_of_playing():
+    strategy = GameTheoryStrategy()
+    ego = EgoState("main.1", Origin.MAINLINE, 0, -60.0, 20.0, 0.0, 5.0)
+    ramp_vehicle = Detection("ramp.1", LANE_RAMP, 3.0, -2.0, 5.0)
+    decision = strategy.decide(Observation(0, ego, (ramp_vehicle,)))
+    assert decision.target_lane == 1
+    assert decision.games == ()
+
+
+def test_mainline_cav_with_a_busy_left_lane_plays_instead():
+    strategy = GameTheoryStrategy()
+    ego = EgoState("main.1", Origin.MAINLINE, 0, -60.0, 20.0, 0.0, 5.0)
+    seen = (Detection("ramp.1", LANE_RAMP, 3.0, -2.0, 5.0), Detection("main.2", 1, -4.0, 0.0, 5.0))
+    decision = strategy.decide(Observation(0, ego, seen))
+    assert decision.target_lane is None
+    assert [g.competitor for g in decision.games] == ["ramp.1"]
+
+
+def test_ramp_cav_without_a_gap_stops_before_the_end_of_the_zone():
+    # a dense legacy stream beside the acceleration lane never leaves an acceptable gap
+    stream = [Vehicle(f"main.{i}", Origin.MAINLINE, 0, -40.0 + 9.0 * i, 8.0, False) for i in range(30)]
+    world = World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, 10.0, 12.0, True), *stream], geometry=ONE_LANE)
+    world.run(15.0)
+    ramp = world.by_id("ramp.1")
+    assert ramp.lane == LANE_RAMP
+    assert ramp.s <= world.geometry.merge_zone_length
+    assert ramp.speed < 0.5
+
+
+def test_platoon_of_ten_is_stable_and_string_stable():
+    # a legacy leader dips from 20 to 15 m/s and back; nine CAVs follow in lane 1 (no games)
+    def leader_speed(t: float) -> float:
+        return 15.0 if 2.0 <= t < 6.0 else 20.0
+
+    cfg = StrategyConfig()
+    spacing = 5.0 + 20.0 * cfg.time_gap
+    vehicles = [Vehicle("lead", Origin.MAINLINE, 1, 0.0, 20.0, False, speed_profile=leader_speed)]
+    vehicles += [Vehicle(f"cav.{i}", Origin.MAINLINE, 1, -i * spacing, 20.0, True) for i in range(1, 10)]
+    world = World(vehicles, config=cfg)
+    peak = {v.vehicle_id: 0.0 for v in vehicles}
+    min_gap = math.inf
+    for _ in range(round(40.0 / 0.02)):
+        world.advance()
+        for v in world.vehicles:
+            peak[v.vehicle_id] = max(peak[v.vehicle_id], abs(v.speed - 20.0))
+        min_gap = min(min_gap, world.min_gap_same_lane())
+    deviations = [peak[f"cav.{i}"] for i in range(1, 10)]
+    # string stability: the disturbance does not grow along the platoon
+    assert all(later <= earlier + 1e-6 for earlier, later in zip(deviations, deviations[1:])), deviations
+    assert deviations[-1] < deviations[0]
+    # stability: everybody back at the desired speed and gap, nobody closer than the minimum gap
+    assert all(abs(v.speed - 20.0) < 0.05 for v in world.vehicles)
+    assert min_gap > cfg.min_gap
