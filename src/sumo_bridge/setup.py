@@ -20,6 +20,6 @@ setup(
     description="The sumo_bridge node: SUMO via libsumo, simulated radar, deterministic lockstep.",
     license="Apache-2.0",
     entry_points={
-        "console_scripts": [],
+        "console_scripts": ["sumo_bridge = sumo_bridge.bridge_node:main"],
     },
 )

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from sumo_bridge.network import MAINLINE_IN_EDGE, MAINLINE_OUT_EDGE, MERGE_EDGE, RAMP_EDGE
+from sumo_bridge.frame import Routes
 
 ORIGIN_MAINLINE = 0
 ORIGIN_RAMP = 1
@@ -135,6 +135,15 @@ class VehicleParameters:
     length: float = 5.0
     emission_class: str = "HBEFA4/PC_petrol_Euro-4"
 
+    def __post_init__(self) -> None:
+        for name in ("accel", "decel", "emergency_decel", "tau", "min_gap", "max_speed", "length"):
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
+                    or value <= 0:
+                raise ValueError(f"vehicles.{name} must be a positive number, got {value!r}")
+        if self.emergency_decel < self.decel:
+            raise ValueError(f"vehicles.emergency_decel ({self.emergency_decel}) must be >= decel ({self.decel})")
+
 
 def driver_type_parameters(spec: DemandSpec) -> list[dict[str, float]]:
     """The SUMO parameters of the ``spec.driver_types`` legacy driver types, drawn from the seed."""
@@ -146,7 +155,8 @@ def driver_type_parameters(spec: DemandSpec) -> list[dict[str, float]]:
             for _ in range(spec.driver_types)]
 
 
-def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departure], speed_limit: float) -> str:
+def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departure], speed_limit: float,
+               routes: Routes) -> str:
     """The SUMO route file: driver vTypes, the CAV vType, two routes and every vehicle.
 
     A departure speed above a driver's desired speed (speed factor x limit) is capped to it,
@@ -163,8 +173,8 @@ def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departu
         attrs = " ".join(f'{name}="{value}"' for name, value in params.items())
         color = "1,0,0" if type_id == CAV_TYPE else "1,1,1"
         lines.append(f'    <vType id="{type_id}" {common} {attrs} speedDev="0" color="{color}"/>')
-    lines.append(f'    <route id="mainline" edges="{MAINLINE_IN_EDGE} {MERGE_EDGE} {MAINLINE_OUT_EDGE}"/>')
-    lines.append(f'    <route id="ramp" edges="{RAMP_EDGE} {MERGE_EDGE} {MAINLINE_OUT_EDGE}"/>')
+    lines.append(f'    <route id="mainline" edges="{" ".join(routes.mainline)}"/>')
+    lines.append(f'    <route id="ramp" edges="{" ".join(routes.ramp)}"/>')
     for dep in deps:
         route = "ramp" if dep.origin == ORIGIN_RAMP else "mainline"
         desired = min(v.max_speed, types[dep.type_id]["speedFactor"] * speed_limit)

@@ -1,7 +1,11 @@
 """The one module that talks to SUMO (libsumo, or TraCI to sumo-gui with the same API).
 
-Everything SUMO reports is read once per step through subscriptions and turned into
-plain records (:class:`StepRecord`); the rest of the project never imports libsumo.
+Everything SUMO reports is read once per step through subscriptions and turned into plain
+records (:class:`StepCounts`, :class:`VehicleSample`); the rest of the project never
+imports libsumo. CAV control: SUMO's safety checks and autonomous lane changes are switched
+off for a controlled vehicle, and a commanded acceleration ``a`` is applied as the speed
+``v + a dt`` for exactly the next step; releasing a vehicle hands it back to SUMO's own
+driver model (Krauss, LC2013).
 """
 
 from __future__ import annotations
@@ -12,6 +16,10 @@ from pathlib import Path
 
 import sumo
 
+DEFAULT_SPEED_MODE = 31          # SUMO's default: every safety check on
+DEFAULT_LANE_CHANGE_MODE = 1621  # SUMO's default autonomous lane changing
+CONTROLLED_SPEED_MODE = 0        # no checks: the strategy alone keeps the CAV safe
+CONTROLLED_LANE_CHANGE_MODE = 0  # no autonomous changes, TraCI requests without safety checks
 
 
 @dataclass(frozen=True)
@@ -39,6 +47,22 @@ class StepCounts:
     teleported: tuple[str, ...]
     emergency_stopping: tuple[str, ...]
     min_expected: int
+    collisions: tuple[tuple[str, str], ...]  # (collider, victim) of every collision SUMO saw this step
+
+
+@dataclass(frozen=True, slots=True)
+class VehicleSample:
+    """One vehicle's subscribed variables after a step."""
+
+    edge: str
+    lane_index: int
+    lane_position: float  # m, front bumper along the lane
+    speed: float          # m/s
+    acceleration: float   # m/s^2
+    length: float         # m
+    x: float              # m, front bumper, network frame
+    y: float
+    angle: float          # degrees, SUMO's navigational angle (0 = north, clockwise)
 
 
 def _api(gui: bool):
@@ -86,15 +110,24 @@ class SumoSimulation:
             tc.VAR_COLLIDING_VEHICLES_IDS, tc.VAR_TELEPORT_STARTING_VEHICLES_IDS,
             tc.VAR_EMERGENCYSTOPPING_VEHICLES_IDS, tc.VAR_MIN_EXPECTED_VEHICLES,
         )
+        self._vehicle_vars = (
+            tc.VAR_ROAD_ID, tc.VAR_LANE_INDEX, tc.VAR_LANEPOSITION, tc.VAR_SPEED, tc.VAR_ACCELERATION,
+            tc.VAR_LENGTH, tc.VAR_POSITION, tc.VAR_ANGLE,
+        )
         self._api.simulation.subscribe(self._sim_vars)
         self._closed = False
 
+    @property
+    def step_length(self) -> float:
+        """Simulation step length, s."""
+        return self.options.step_length
+
     def step(self) -> StepCounts:
-        """Advance SUMO by one step and return what happened in it."""
+        """Advance SUMO by one step and return what happened in it (new vehicles get subscribed)."""
         self._api.simulationStep()
         r = self._api.simulation.getSubscriptionResults()
         v = self._sim_vars
-        return StepCounts(
+        counts = StepCounts(
             time=float(r[v[0]]),
             departed=tuple(r[v[1]]),
             arrived=tuple(r[v[2]]),
@@ -102,7 +135,43 @@ class SumoSimulation:
             teleported=tuple(r[v[4]]),
             emergency_stopping=tuple(r[v[5]]),
             min_expected=int(r[v[6]]),
+            collisions=tuple((c.collider, c.victim) for c in self._api.simulation.getCollisions())
+            if r[v[3]] else (),
         )
+        for vehicle_id in counts.departed:
+            self._api.vehicle.subscribe(vehicle_id, self._vehicle_vars)
+        return counts
+
+    def vehicles(self) -> dict[str, VehicleSample]:
+        """Every vehicle in the network after the last step, by id (SUMO's insertion order)."""
+        edge_v, lane_v, pos_v, speed_v, accel_v, length_v, xy_v, angle_v = self._vehicle_vars
+        samples = {}
+        for vehicle_id, r in self._api.vehicle.getAllSubscriptionResults().items():
+            x, y = r[xy_v]
+            samples[vehicle_id] = VehicleSample(r[edge_v], r[lane_v], r[pos_v], r[speed_v], r[accel_v],
+                                                r[length_v], x, y, r[angle_v])
+        return samples
+
+    def take_control(self, vehicle_id: str) -> None:
+        """Switch off SUMO's checks and autonomous lane changes: commands alone drive the vehicle."""
+        self._api.vehicle.setSpeedMode(vehicle_id, CONTROLLED_SPEED_MODE)
+        self._api.vehicle.setLaneChangeMode(vehicle_id, CONTROLLED_LANE_CHANGE_MODE)
+
+    def release_control(self, vehicle_id: str) -> None:
+        """Hand the vehicle back to SUMO's driver model (Krauss and LC2013 with their checks)."""
+        self._api.vehicle.setSpeed(vehicle_id, -1.0)
+        self._api.vehicle.setSpeedMode(vehicle_id, DEFAULT_SPEED_MODE)
+        self._api.vehicle.setLaneChangeMode(vehicle_id, DEFAULT_LANE_CHANGE_MODE)
+
+    def command(self, vehicle_id: str, speed_now: float, acceleration: float, lane_index: int | None) -> None:
+        """Hold ``acceleration`` for exactly the next step (as its end speed), change lanes if asked."""
+        self._api.vehicle.setSpeed(vehicle_id, max(0.0, speed_now + acceleration * self.options.step_length))
+        if lane_index is not None:
+            self._api.vehicle.changeLane(vehicle_id, lane_index, self.options.step_length)
+
+    def set_color(self, vehicle_id: str, rgba: tuple[int, int, int, int]) -> None:
+        """Colour a vehicle (seen in sumo-gui)."""
+        self._api.vehicle.setColor(vehicle_id, rgba)
 
     def close(self) -> None:
         """End the simulation (writes SUMO's output files); safe to call twice."""

@@ -1,0 +1,293 @@
+"""The ``sumo_bridge`` node: a thin DDS adapter around :class:`~sumo_bridge.core.BridgeCore`.
+
+Lockstep (pattern of carla-ros-bridge's synchronous mode): step k's states, radar and
+StepInfo go out with step id k; the node waits until every active CAV's command for step k
+has arrived on /cav_commands, applies them and steps SUMO. A CAV whose command is missing
+when ``bridge.command_timeout`` (wall clock) expires is handed to SUMO's driver for that step
+with a warning naming it; the run never hangs. Parameters: the scenario tree under
+``scenario.*`` (see :mod:`sumo_bridge.scenario`), ``output_dir``, and ``agent_hosts``: the
+number of agent processes whose /step subscription and /cav_commands publisher must be
+discovered before step 0 is published (``startup_timeout`` bounds that wait).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from builtin_interfaces.msg import Time
+from rampgame_msgs.msg import CavCommands, RadarDetections, RunStatus, ScenarioInfo, StepInfo, VehicleStates
+from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, SetParametersResult
+from rclpy.exceptions import InvalidParameterValueException
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.utilities import remove_ros_args
+from rosgraph_msgs.msg import Clock
+
+from sumo_bridge.core import BridgeCore, Command, StepData
+from sumo_bridge.parameters import config_mapping_from_parameters, declare_config_parameters
+from sumo_bridge.protocol import (CLOCK_QOS, LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_CLOCK, TOPIC_COMMANDS,
+                                  TOPIC_LEGACY_STATES, TOPIC_RADAR, TOPIC_RUN_STATUS, TOPIC_SCENARIO, TOPIC_STEP)
+from sumo_bridge.scenario import ScenarioConfig
+
+NO_LANE_CHANGE = CavCommands.NO_LANE_CHANGE
+FREE_RUN_BURST = 200  # steps advanced per timer tick while no CAV is active
+
+
+def stamp(time_s: float) -> Time:
+    """builtin_interfaces/Time of a simulation time in seconds."""
+    sec = int(time_s)
+    return Time(sec=sec, nanosec=int(round((time_s - sec) * 1e9)))
+
+
+def vehicle_states(data: StepData, mask, frame_id: str = "merge") -> VehicleStates:
+    """The VehicleStates message of the vehicles selected by boolean ``mask``."""
+    msg = VehicleStates()
+    msg.header.stamp = stamp(data.time)
+    msg.header.frame_id = frame_id
+    msg.step = data.step
+    msg.id = [vid for vid, keep in zip(data.ids, mask) if keep]
+    msg.origin = data.origin[mask].tolist()
+    msg.lane = data.lane[mask].tolist()
+    msg.s = data.s[mask].tolist()
+    msg.speed = data.speed[mask].tolist()
+    msg.acceleration = data.acceleration[mask].tolist()
+    msg.length = data.length[mask].tolist()
+    msg.x = data.x[mask].tolist()
+    msg.y = data.y[mask].tolist()
+    msg.heading = data.heading[mask].tolist()
+    msg.controlled = data.controlled[mask].tolist()
+    return msg
+
+
+def radar_detections(data: StepData) -> RadarDetections:
+    """The RadarDetections message of every active CAV."""
+    r = data.radar
+    msg = RadarDetections()
+    msg.header.stamp = stamp(data.time)
+    msg.header.frame_id = "merge"
+    msg.step = data.step
+    msg.cav_id = list(data.active_cavs)
+    msg.first = r.first.tolist()
+    msg.count = r.count.tolist()
+    msg.track_id = [data.ids[i] for i in r.target.tolist()]
+    msg.sensor = r.sensor.tolist()
+    msg.lane = data.lane[r.target].tolist()
+    msg.distance = r.distance.tolist()
+    msg.range_rate = r.range_rate.tolist()
+    msg.length = data.length[r.target].tolist()
+    return msg
+
+
+def step_info(data: StepData, step_length: float) -> StepInfo:
+    """The StepInfo tick of a step."""
+    msg = StepInfo()
+    msg.header.stamp = stamp(data.time)
+    msg.step = data.step
+    msg.sim_time = data.time
+    msg.step_length = step_length
+    msg.active_cavs = list(data.active_cavs)
+    msg.entered = list(data.entered)
+    msg.left = list(data.left)
+    msg.v2v_recipient = [d.recipient for d in data.deliveries]
+    msg.v2v_sender = [d.sender for d in data.deliveries]
+    msg.v2v_kind = [d.kind for d in data.deliveries]
+    msg.v2v_sent_step = [d.sent_step for d in data.deliveries]
+    return msg
+
+
+def commands_from(msg: CavCommands) -> tuple[list[Command], list[tuple[str, str, int]]]:
+    """Commands and V2V declarations of one CavCommands batch (ragged arrays are cut short)."""
+    n = min(len(msg.vehicle_id), len(msg.acceleration), len(msg.target_lane), len(msg.role))
+    commands = [Command(msg.step, msg.vehicle_id[i], float(msg.acceleration[i]),
+                        None if msg.target_lane[i] == NO_LANE_CHANGE else int(msg.target_lane[i]), int(msg.role[i]))
+                for i in range(n)]
+    m = min(len(msg.v2v_sender), len(msg.v2v_recipient), len(msg.v2v_kind))
+    declared = [(msg.v2v_sender[i], msg.v2v_recipient[i], int(msg.v2v_kind[i])) for i in range(m)]
+    return commands, declared
+
+
+class SumoBridgeNode(Node):
+    """Owns SUMO and runs the lockstep protocol over DDS."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__("sumo_bridge", **kwargs)
+        self._names = declare_config_parameters(self, "scenario", ScenarioConfig())
+        self.declare_parameter("output_dir", "results/bridge")
+        self.declare_parameter("agent_hosts", 1, ParameterDescriptor(
+            description="agent processes (fleets, single agents) to wait for before step 0; 0: do not wait",
+            integer_range=[IntegerRange(from_value=0, to_value=64, step=1)]))
+        self.declare_parameter("startup_timeout", 30.0, ParameterDescriptor(
+            description="s of wall time to wait for the agent hosts before starting anyway"))
+        scenario = ScenarioConfig.from_mapping(config_mapping_from_parameters(self, "scenario", self._names))
+        self.add_on_set_parameters_callback(self._reject_changes)
+        self.output_dir = Path(self.get_parameter("output_dir").value)
+        self.core = BridgeCore(scenario, self.output_dir)
+        self.scenario = scenario
+        self.done = False
+        self._pub_clock = self.create_publisher(Clock, TOPIC_CLOCK, CLOCK_QOS)
+        self._pub_legacy = self.create_publisher(VehicleStates, TOPIC_LEGACY_STATES, STEP_QOS)
+        self._pub_cavs = self.create_publisher(VehicleStates, TOPIC_CAV_STATES, STEP_QOS)
+        self._pub_radar = self.create_publisher(RadarDetections, TOPIC_RADAR, STEP_QOS)
+        self._pub_step = self.create_publisher(StepInfo, TOPIC_STEP, STEP_QOS)
+        self._pub_status = self.create_publisher(RunStatus, TOPIC_RUN_STATUS, STEP_QOS)
+        self._pub_scenario = self.create_publisher(ScenarioInfo, TOPIC_SCENARIO, LATCHED_QOS)
+        self.create_subscription(CavCommands, TOPIC_COMMANDS, self._on_commands, STEP_QOS)
+        self._commands: list[Command] = []     # everything received for the current step
+        self._answered: set[str] = set()        # CAVs with a command for the current step
+        self._declared: list[tuple[str, str, int]] = []
+        self._deadline = 0.0
+        self._wall_start = time.monotonic()
+        has_cavs = any(d.is_cav for d in self.core.departures)
+        self._agent_hosts = self.get_parameter("agent_hosts").value if has_cavs else 0
+        self._startup_deadline = time.monotonic() + self.get_parameter("startup_timeout").value
+        self.started = False
+        self._publish_scenario()
+        self._timer = self.create_timer(0.001, self._tick)
+        self.get_logger().info(f"scenario ready: {len(self.core.departures)} vehicles, "
+                               f"{sum(d.is_cav for d in self.core.departures)} CAVs; output in {self.output_dir}")
+
+    # -- parameters -------------------------------------------------------------------
+    def _reject_changes(self, params) -> SetParametersResult:
+        changed = [p.name for p in params if p.name.startswith("scenario.") or p.name == "output_dir"]
+        if changed:
+            return SetParametersResult(successful=False,
+                                       reason=f"{changed} are fixed once the scenario has been loaded")
+        return SetParametersResult(successful=True)
+
+    # -- lockstep -----------------------------------------------------------------------
+    def _on_commands(self, msg: CavCommands) -> None:
+        if self.done or not self.started:
+            return
+        current = self.core.current.step
+        commands, declared = commands_from(msg)
+        if msg.step == current:
+            self._declared.extend(declared)
+        # stale or foreign commands go to the core too, which rejects and counts them
+        self._commands.extend(commands)
+        self._answered.update(c.vehicle_id for c in commands if c.step == current)
+        if self._complete() and self._paced():
+            self._advance()
+
+    def _complete(self) -> bool:
+        return self._answered.issuperset(self.core.current.active_cavs)
+
+    def _paced(self) -> bool:
+        if not self.scenario.bridge.realtime:
+            return True
+        return time.monotonic() - self._wall_start >= self.core.current.time
+
+    def _start_when_agents_ready(self) -> None:
+        hosts = self._agent_hosts
+        ready = self.count_subscribers(TOPIC_STEP) >= hosts and self.count_publishers(TOPIC_COMMANDS) >= hosts
+        if not ready and time.monotonic() < self._startup_deadline:
+            return
+        if not ready:
+            self.get_logger().warning(f"only {self.count_publishers(TOPIC_COMMANDS)} of {hosts} agent hosts "
+                                      f"appeared; starting anyway (their CAVs fall back to SUMO)")
+        self.started = True
+        self._wall_start = time.monotonic()
+        self._publish_step()
+
+    def _tick(self) -> None:
+        if self.done:
+            return
+        if not self.started:
+            self._start_when_agents_ready()
+            return
+        if not self.core.current.active_cavs:
+            for _ in range(FREE_RUN_BURST):
+                if self.done or self.core.current.active_cavs or not self._paced():
+                    break
+                self._advance()
+            return
+        if self._complete():
+            if self._paced():
+                self._advance()
+        elif time.monotonic() >= self._deadline:
+            missing = [v for v in self.core.current.active_cavs if v not in self._answered]
+            self.get_logger().warning(f"step {self.core.current.step}: no command from {missing} within "
+                                      f"{self.scenario.bridge.command_timeout} s; SUMO drives them this step")
+            self._advance()
+
+    def _advance(self) -> None:
+        outcome = self.core.advance(self._commands, self._declared)
+        for vehicle_id, reason in outcome.rejected:
+            self.get_logger().warning(f"step {self.core.current.step - 1}: rejected command for {vehicle_id}: {reason}")
+        self._commands, self._answered, self._declared = [], set(), []
+        if self.core.finished:
+            self._finish()
+        else:
+            self._publish_step()
+
+    def _publish_step(self) -> None:
+        data = self.core.current
+        self._pub_clock.publish(Clock(clock=stamp(data.time)))
+        self._pub_legacy.publish(vehicle_states(data, ~data.is_cav))
+        self._pub_cavs.publish(vehicle_states(data, data.is_cav))
+        self._pub_radar.publish(radar_detections(data))
+        self._pub_step.publish(step_info(data, self.scenario.bridge.step_length))
+        self._pub_status.publish(self._status(finished=False))
+        self._deadline = time.monotonic() + self.scenario.bridge.command_timeout
+
+    def _status(self, finished: bool) -> RunStatus:
+        c = self.core.counters
+        data = self.core.current
+        msg = RunStatus(step=data.step, vehicles_in_network=len(data.ids),
+                        cavs_controlled=int(data.controlled.sum()), collisions=c.collisions,
+                        fallback_steps=c.fallback_steps, rejected_commands=c.rejected_commands,
+                        clamped_commands=c.clamped_commands, finished=finished)
+        msg.header.stamp = stamp(data.time)
+        return msg
+
+    def _publish_scenario(self) -> None:
+        f = self.core.frame
+        msg = ScenarioInfo(merge_zone_length=f.merge_zone_length, ramp_entry_s=f.ramp_entry_s,
+                           mainline_entry_s=f.mainline_entry_s, exit_s=f.exit_s, mainline_lanes=f.mainline_lanes,
+                           speed_limit=f.speed_limit, step_length=self.scenario.bridge.step_length,
+                           seed=self.scenario.demand.seed)
+        msg.header.frame_id = "merge"
+        self._pub_scenario.publish(msg)
+
+    def _finish(self) -> None:
+        self.done = True
+        self._timer.cancel()
+        self.core.close()
+        self._pub_status.publish(self._status(finished=True))
+        summary = {"steps": self.core.current.step, "sim_time_s": self.core.current.time,
+                   "truncated": self.core.truncated, **vars(self.core.counters)}
+        (self.output_dir / "bridge_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        self.get_logger().info(f"run finished at t = {self.core.current.time:.2f} s: {summary}")
+
+    def destroy_node(self) -> None:
+        """Close SUMO even when the run was interrupted."""
+        self.core.close()
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of the ``sumo_bridge`` executable."""
+    argv = sys.argv if args is None else args
+    parser = argparse.ArgumentParser(
+        prog="sumo_bridge", description="Run one scenario in SUMO, in lockstep with the CAV agents over DDS. "
+        "Parameters: scenario.* (see docs/scenario.md) and output_dir, set with --ros-args -p or --params-file.")
+    parser.parse_args(remove_ros_args(argv)[1:])
+    rclpy.init(args=argv)
+    try:
+        node = SumoBridgeNode()
+    except (ValueError, InvalidParameterValueException) as error:
+        print(f"sumo_bridge: {error}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    try:
+        while rclpy.ok() and not node.done:
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()

@@ -1,0 +1,272 @@
+"""The bridge's logic without ROS: one scenario in SUMO, stepped in lockstep with the CAVs.
+
+:class:`BridgeCore` owns the simulation. Each step ``k`` it exposes :class:`StepData` (the
+ground truth of every vehicle, the radar returns of every CAV, the V2V messages due at k)
+and takes the CAVs' commands for step k in :meth:`BridgeCore.advance`: valid commands are
+applied for exactly the next step, a CAV without one is handed to SUMO's driver model for
+that step, bad ones are rejected and counted. The ``sumo_bridge`` node publishes StepData
+over DDS; the direct runner hands it to the agents in-process. Both drive this same class.
+"""
+
+from __future__ import annotations
+
+import logging
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from sumo_bridge.demand import CAV_TYPE, ORIGIN_RAMP, Departure, departures, routes_xml
+from sumo_bridge.frame import MergeFrame, build_frame
+from sumo_bridge.network import build_network
+from sumo_bridge.radar import Radar, RadarReturns
+from sumo_bridge.scenario import ScenarioConfig
+from sumo_bridge.simulation import SumoOptions, SumoSimulation, VehicleSample
+from sumo_bridge.v2v import Delivery, V2VChannel
+
+LOG = logging.getLogger("sumo_bridge")
+ROLE_COLORS = {0: (255, 0, 0, 255), 1: (255, 140, 0, 255), 2: (0, 120, 255, 255)}  # free, leader, follower
+FALLBACK_COLOR = (160, 160, 160, 255)
+
+
+@dataclass(frozen=True, slots=True)
+class Command:
+    """One CAV's command for step ``step`` (CavCommands.msg entry)."""
+
+    step: int
+    vehicle_id: str
+    acceleration: float         # m/s^2
+    target_lane: int | None     # logical lane, or None
+    role: int = 0               # CavCommands.ROLE_*, for the live view
+
+
+@dataclass
+class RunCounters:
+    """What happened in the run so far (the run's health figures)."""
+
+    inserted: int = 0
+    arrived: int = 0
+    collisions: int = 0
+    cav_collisions: int = 0
+    teleports: int = 0
+    cav_teleports: int = 0
+    emergency_brakes: int = 0
+    fallback_steps: int = 0
+    rejected_commands: int = 0
+    clamped_commands: int = 0
+    invalid_lane_changes: int = 0
+    controlled_steps: int = 0
+
+
+@dataclass(frozen=True)
+class StepData:
+    """The state of step ``step`` as parallel arrays (index i of each array: vehicle ``ids[i]``)."""
+
+    step: int
+    time: float
+    ids: tuple[str, ...]
+    origin: np.ndarray        # uint8, VehicleStates.ORIGIN_*
+    lane: np.ndarray          # int8, logical lane
+    s: np.ndarray             # m, merge frame
+    speed: np.ndarray
+    acceleration: np.ndarray
+    length: np.ndarray
+    x: np.ndarray
+    y: np.ndarray
+    heading: np.ndarray       # rad, counter-clockwise from +x
+    is_cav: np.ndarray        # bool
+    controlled: np.ndarray    # bool: driven by an agent's command in the step that led here
+    radar: RadarReturns       # indices into these arrays; one block per entry of active_cavs
+    active_cavs: tuple[str, ...]
+    entered: tuple[str, ...]
+    left: tuple[str, ...]
+    deliveries: tuple[Delivery, ...] = ()
+
+    def index(self) -> dict[str, int]:
+        """Vehicle id -> array index."""
+        return {vid: i for i, vid in enumerate(self.ids)}
+
+
+@dataclass
+class StepOutcome:
+    """What :meth:`BridgeCore.advance` did with one step's commands."""
+
+    missing: list[str] = field(default_factory=list)
+    rejected: list[tuple[str, str]] = field(default_factory=list)  # (vehicle id, reason)
+
+
+class BridgeCore:
+    """One scenario run: SUMO, the radar and the V2V channel, advanced step by step."""
+
+    def __init__(self, scenario: ScenarioConfig, work_dir: Path) -> None:
+        self.scenario = scenario
+        self.work_dir = Path(work_dir)
+        self.work_dir.mkdir(parents=True, exist_ok=True)
+        source = scenario.network
+        net_file = Path(source.net_file) if source.net_file else build_network(source.geometry, self.work_dir)
+        self.routes = source.routes()
+        self.frame: MergeFrame = build_frame(net_file, self.routes)
+        self.departures: list[Departure] = departures(scenario.demand, self.frame.mainline_lanes)
+        self._origin = {d.vehicle_id: d.origin for d in self.departures}
+        self._cav_ids = {d.vehicle_id for d in self.departures if d.type_id == CAV_TYPE}
+        route_file = self.work_dir / "scenario.rou.xml"
+        route_file.write_text(routes_xml(scenario.demand, scenario.vehicles, self.departures,
+                                         self.frame.speed_limit, self.routes))
+        self.tripinfo_file = self.work_dir / "tripinfo.xml"
+        bridge = scenario.bridge
+        self.sim = SumoSimulation(SumoOptions(net_file=net_file, route_file=route_file, step_length=bridge.step_length,
+                                              seed=scenario.demand.seed, gui=bridge.gui,
+                                              tripinfo_file=self.tripinfo_file))
+        self.radar = Radar(scenario.radar, scenario.demand.seed)
+        self.channel = V2VChannel(scenario.v2v, scenario.demand.seed)
+        self.counters = RunCounters()
+        self.finished = False
+        self.truncated = False
+        self._controlled: set[str] = set()
+        self._emergency: set[str] = set()
+        self._seen_collisions: set[tuple[str, str]] = set()
+        self._samples: dict[str, VehicleSample] = {}
+        self.current = self._step_data(0, 0.0, (), (), set(), ())
+
+    # -- stepping ---------------------------------------------------------------------
+    def check(self, command: Command) -> str | None:
+        """Why ``command`` cannot be applied at the current step, or None when it can."""
+        if command.step != self.current.step:
+            return f"stale step id {command.step} (current step {self.current.step})"
+        if command.vehicle_id not in self._cav_ids:
+            return f"{command.vehicle_id!r} is not a CAV of this scenario"
+        if command.vehicle_id not in self._samples:
+            return f"CAV {command.vehicle_id!r} is not in the network"
+        if not math.isfinite(command.acceleration):
+            return f"non-finite acceleration {command.acceleration}"
+        return None
+
+    def advance(self, commands: list[Command], declared_v2v: list[tuple[str, str, int]] = ()) -> StepOutcome:
+        """Apply step k's commands and V2V declarations, step SUMO once, and expose step k+1."""
+        outcome = StepOutcome()
+        accepted: dict[str, Command] = {}
+        for command in commands:
+            reason = self.check(command)
+            if reason is None and command.vehicle_id in accepted:
+                reason = "duplicate command"
+            if reason is not None:
+                outcome.rejected.append((command.vehicle_id, reason))
+                self.counters.rejected_commands += 1
+                continue
+            accepted[command.vehicle_id] = command
+        for vehicle_id in self.current.active_cavs:
+            command = accepted.get(vehicle_id)
+            if command is None:
+                outcome.missing.append(vehicle_id)
+                self._fall_back(vehicle_id)
+            else:
+                self._apply(command)
+        positions = {vid: (float(self.current.x[i]), float(self.current.y[i]))
+                     for vid, i in self.current.index().items()}
+        self.channel.submit(self.current.step, list(declared_v2v), positions, set(self.current.active_cavs))
+        self._step_sumo()
+        return outcome
+
+    def _apply(self, command: Command) -> None:
+        vehicles = self.scenario.vehicles
+        a = command.acceleration
+        clamped = min(vehicles.accel, max(-vehicles.decel, a))
+        if clamped != a:
+            self.counters.clamped_commands += 1
+        sample = self._samples[command.vehicle_id]
+        lane_index = None
+        if command.target_lane is not None:
+            lane_index = self._lane_change_index(sample, command.target_lane)
+            if lane_index is None:
+                self.counters.invalid_lane_changes += 1
+        if command.vehicle_id not in self._controlled:
+            self.sim.take_control(command.vehicle_id)
+            self._controlled.add(command.vehicle_id)
+        self.sim.command(command.vehicle_id, sample.speed, clamped, lane_index)
+        self.counters.controlled_steps += 1
+        if self.scenario.bridge.gui:
+            self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[0]))
+
+    def _lane_change_index(self, sample: VehicleSample, target_lane: int) -> int | None:
+        """SUMO lane index for a change into ``target_lane``: an existing lane next to the current one."""
+        current = self.frame.logical_lane(sample.edge, sample.lane_index)
+        if abs(target_lane - current) != 1:
+            return None
+        index = self.frame.sumo_lane(sample.edge, target_lane)
+        lanes = self.frame.lanes_of(sample.edge)
+        return index if 0 <= index < lanes and index != sample.lane_index else None
+
+    def _fall_back(self, vehicle_id: str) -> None:
+        self.counters.fallback_steps += 1
+        if vehicle_id in self._controlled:
+            self.sim.release_control(vehicle_id)
+            self._controlled.discard(vehicle_id)
+            if self.scenario.bridge.gui:
+                self.sim.set_color(vehicle_id, FALLBACK_COLOR)
+
+    def _step_sumo(self) -> None:
+        counts = self.sim.step()
+        c = self.counters
+        c.inserted += len(counts.departed)
+        c.arrived += len(counts.arrived)
+        for pair in counts.collisions:
+            if pair not in self._seen_collisions:
+                self._seen_collisions.add(pair)
+                c.collisions += 1
+                c.cav_collisions += any(v in self._cav_ids for v in pair)
+        c.teleports += len(counts.teleported)
+        c.cav_teleports += sum(v in self._cav_ids for v in counts.teleported)
+        emergency = set(counts.emergency_stopping)
+        c.emergency_brakes += len(emergency - self._emergency)
+        self._emergency = emergency
+        self._controlled.difference_update(counts.arrived)
+        self._samples = self.sim.vehicles()
+        step = self.current.step + 1
+        cavs_present = {vid for vid in self._samples if vid in self._cav_ids}
+        entered = tuple(v for v in counts.departed if v in self._cav_ids)
+        left = tuple(v for v in counts.arrived if v in self._cav_ids)
+        self.current = self._step_data(step, counts.time, entered, left, cavs_present,
+                                       tuple(self.channel.due(step, cavs_present)))
+        self._update_finished(counts.time, counts.min_expected)
+
+    def _update_finished(self, time: float, min_expected: int) -> None:
+        bridge = self.scenario.bridge
+        if bridge.end_time > 0:
+            self.finished = time >= bridge.end_time - 1e-9
+        else:
+            self.finished = min_expected == 0 and time >= self.scenario.demand.duration
+        if not self.finished and time >= bridge.max_time - 1e-9:
+            self.finished = self.truncated = True
+            LOG.warning("max_time %.0f s reached with %d vehicles still expected", bridge.max_time, min_expected)
+
+    def _step_data(self, step: int, time: float, entered: tuple[str, ...], left: tuple[str, ...],
+                   cavs_present: set[str], deliveries: tuple[Delivery, ...]) -> StepData:
+        samples = self._samples
+        ids = tuple(samples)
+        n = len(ids)
+        frame = self.frame
+        origin = np.fromiter((self._origin.get(v, 0) for v in ids), dtype=np.uint8, count=n)
+        lane = np.fromiter((frame.logical_lane(p.edge, p.lane_index) for p in samples.values()), np.int8, n)
+        s = np.fromiter((frame.s(p.edge, p.lane_position) for p in samples.values()), np.float64, n)
+        speed = np.fromiter((p.speed for p in samples.values()), np.float64, n)
+        accel = np.fromiter((p.acceleration for p in samples.values()), np.float64, n)
+        length = np.fromiter((p.length for p in samples.values()), np.float64, n)
+        x = np.fromiter((p.x for p in samples.values()), np.float64, n)
+        y = np.fromiter((p.y for p in samples.values()), np.float64, n)
+        heading = np.fromiter((math.radians(90.0 - p.angle) for p in samples.values()), np.float64, n)
+        is_cav = np.fromiter((v in self._cav_ids for v in ids), bool, n)
+        controlled = np.fromiter((v in self._controlled for v in ids), bool, n)
+        active = tuple(v for v in ids if v in cavs_present)
+        cav_index = np.flatnonzero(is_cav)
+        radar = self.radar.scan(s, lane, speed, cav_index)
+        return StepData(step, time, ids, origin, lane, s, speed, accel, length, x, y, heading, is_cav, controlled,
+                        radar, active, entered, left, deliveries)
+
+    def is_ramp_vehicle(self, vehicle_id: str) -> bool:
+        """Whether the vehicle entered on the ramp."""
+        return self._origin.get(vehicle_id) == ORIGIN_RAMP
+
+    def close(self) -> None:
+        """End SUMO (writes tripinfo)."""
+        self.sim.close()

@@ -1,0 +1,30 @@
+"""The lockstep protocol on the wire: topic names and QoS profiles, defined once.
+
+Every per-step topic is reliable and volatile, deep enough to hold a burst of steps; the
+scenario description is latched (transient local) so a late-joining agent still gets it.
+Step k's messages may arrive in any order across topics: receivers match them by step id.
+See docs/architecture.md for one step's sequence.
+"""
+
+from __future__ import annotations
+
+from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
+
+TOPIC_CLOCK = "/clock"
+TOPIC_LEGACY_STATES = "/legacy_states"
+TOPIC_CAV_STATES = "/cav_states"
+TOPIC_RADAR = "/radar"
+TOPIC_STEP = "/step"
+TOPIC_SCENARIO = "/scenario"
+TOPIC_RUN_STATUS = "/run_status"
+TOPIC_COMMANDS = "/cav_commands"
+TOPIC_INVITATIONS = "/v2v/invitations"
+TOPIC_RESPONSES = "/v2v/responses"
+TOPIC_DECISIONS = "/game_decisions"
+
+STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
+                      durability=DurabilityPolicy.VOLATILE)
+LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
+                         durability=DurabilityPolicy.TRANSIENT_LOCAL)
+CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)

@@ -1,0 +1,171 @@
+"""One scenario's every parameter, typed and validated, loadable from YAML.
+
+Sections (each a frozen dataclass that validates itself and names the offending field):
+``network`` (generated geometry, or an existing net file with its routes), ``demand``,
+``vehicles``, ``radar``, ``v2v`` and ``bridge``. Unknown keys are errors, so a typo never
+silently falls back to a default.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import typing
+from dataclasses import dataclass, field, fields
+from pathlib import Path
+from typing import Any
+
+import yaml
+
+from sumo_bridge.demand import DemandSpec, DriverTypeRange, VehicleParameters
+from sumo_bridge.frame import Routes
+from sumo_bridge.network import (MAINLINE_IN_EDGE, MAINLINE_OUT_EDGE, MERGE_EDGE, RAMP_EDGE, NetworkGeometry)
+from sumo_bridge.radar import RadarConfig
+
+
+@dataclass(frozen=True)
+class NetworkSource:
+    """The generated network (``net_file`` empty) or an existing ``.net.xml`` with its routes."""
+
+    geometry: NetworkGeometry = field(default_factory=NetworkGeometry)
+    net_file: str = ""
+    ramp_edges: tuple[str, ...] = (RAMP_EDGE, MERGE_EDGE, MAINLINE_OUT_EDGE)
+    mainline_edges: tuple[str, ...] = (MAINLINE_IN_EDGE, MERGE_EDGE, MAINLINE_OUT_EDGE)
+    merge_edge: str = MERGE_EDGE
+
+    def __post_init__(self) -> None:
+        self.routes()  # validates the edge lists
+
+    def routes(self) -> Routes:
+        """The two routes through the section."""
+        return Routes(tuple(self.ramp_edges), tuple(self.mainline_edges), self.merge_edge)
+
+
+@dataclass(frozen=True)
+class V2VChannelConfig:
+    """The V2V channel: range (m), delay (steps, >= 1) and packet-loss probability."""
+
+    range: float = 300.0
+    delay_steps: int = 1
+    loss: float = 0.0
+
+    def __post_init__(self) -> None:
+        if not math.isfinite(self.range) or self.range <= 0:
+            raise ValueError(f"v2v.range must be > 0 m, got {self.range}")
+        if self.delay_steps < 1:
+            raise ValueError(f"v2v.delay_steps must be >= 1 (a message sent at step k is read at k+1 at the "
+                             f"earliest), got {self.delay_steps}")
+        if not 0.0 <= self.loss < 1.0:
+            raise ValueError(f"v2v.loss must lie in [0, 1), got {self.loss}")
+
+
+@dataclass(frozen=True)
+class BridgeConfig:
+    """How the bridge runs SUMO and waits for the agents."""
+
+    step_length: float = 0.02          # s
+    command_timeout: float = 2.0       # s of wall time before a missing CAV falls back to SUMO
+    realtime: bool = False             # pace the simulation to the wall clock
+    gui: bool = False                  # run sumo-gui through TraCI instead of libsumo
+    end_time: float = 0.0              # s; 0: run until the demand is served and the network empty
+    max_time: float = 7200.0           # s; hard stop even if vehicles remain (reported)
+
+    def __post_init__(self) -> None:
+        if not 0.001 <= self.step_length <= 1.0:
+            raise ValueError(f"bridge.step_length must lie in [0.001, 1] s, got {self.step_length}")
+        if not math.isfinite(self.command_timeout) or self.command_timeout <= 0:
+            raise ValueError(f"bridge.command_timeout must be > 0 s, got {self.command_timeout}")
+        if self.end_time < 0 or not math.isfinite(self.end_time):
+            raise ValueError(f"bridge.end_time must be >= 0 s, got {self.end_time}")
+        if self.max_time <= 0 or not math.isfinite(self.max_time):
+            raise ValueError(f"bridge.max_time must be > 0 s, got {self.max_time}")
+
+
+@dataclass(frozen=True)
+class ScenarioConfig:
+    """Everything that defines one run, apart from the CAV strategy's own parameters."""
+
+    network: NetworkSource = field(default_factory=NetworkSource)
+    demand: DemandSpec = field(default_factory=DemandSpec)
+    vehicles: VehicleParameters = field(default_factory=VehicleParameters)
+    radar: RadarConfig = field(default_factory=RadarConfig)
+    v2v: V2VChannelConfig = field(default_factory=V2VChannelConfig)
+    bridge: BridgeConfig = field(default_factory=BridgeConfig)
+
+    @classmethod
+    def from_mapping(cls, data: dict[str, Any]) -> "ScenarioConfig":
+        """Build from nested mappings; unknown keys and bad values raise ``ValueError``."""
+        return _build(cls, data, "scenario")
+
+    @classmethod
+    def from_yaml(cls, path: Path | str) -> "ScenarioConfig":
+        """Load a scenario YAML file (plain mapping, or ``/**: ros__parameters: scenario:``)."""
+        try:
+            data = yaml.safe_load(Path(path).read_text()) or {}
+        except OSError as error:
+            raise ValueError(f"cannot read scenario file {path}: {error.strerror}") from error
+        except yaml.YAMLError as error:
+            raise ValueError(f"malformed scenario file {path}: {error}") from error
+        if not isinstance(data, dict):
+            raise ValueError(f"scenario file {path} must hold a mapping")
+        if "/**" in data:
+            data = (data["/**"] or {}).get("ros__parameters", {}).get("scenario", {})
+        return cls.from_mapping(data)
+
+    def replace(self, section: str, **changes: Any) -> "ScenarioConfig":
+        """A copy with some fields of one section changed (validated again)."""
+        return dataclasses.replace(self, **{section: dataclasses.replace(getattr(self, section), **changes)})
+
+    def as_dict(self) -> dict[str, Any]:
+        """Nested plain values (for results records)."""
+        return dataclasses.asdict(self)
+
+
+def _build(cls: type, data: Any, where: str) -> Any:
+    if not isinstance(data, dict):
+        raise ValueError(f"{where} must be a mapping, got {data!r}")
+    hints = typing.get_type_hints(cls)
+    known = {f.name for f in fields(cls)}
+    unknown = sorted(set(data) - known)
+    if unknown:
+        raise ValueError(f"unknown key(s) {unknown} in {where}; known: {sorted(known)}")
+    values = {}
+    for name, raw in data.items():
+        values[name] = _convert(hints[name], raw, f"{where}.{name}")
+    try:
+        return cls(**values)
+    except TypeError as error:
+        raise ValueError(f"{where}: {error}") from error
+
+
+def _convert(hint: Any, raw: Any, where: str) -> Any:
+    if dataclasses.is_dataclass(hint):
+        return _build(hint, raw, where)
+    origin = typing.get_origin(hint)
+    if origin is tuple:
+        if not isinstance(raw, (list, tuple)):
+            raise ValueError(f"{where} must be a list, got {raw!r}")
+        args = typing.get_args(hint)
+        item = args[0]
+        if len(args) == 2 and args[1] is Ellipsis:
+            return tuple(_convert(item, v, where) for v in raw)
+        if len(raw) != len(args):
+            raise ValueError(f"{where} must have {len(args)} items, got {raw!r}")
+        return tuple(_convert(a, v, where) for a, v in zip(args, raw))
+    if hint is float:
+        if isinstance(raw, bool) or not isinstance(raw, (int, float)):
+            raise ValueError(f"{where} must be a number, got {raw!r}")
+        return float(raw)
+    if hint is int:
+        if isinstance(raw, bool) or not isinstance(raw, int):
+            raise ValueError(f"{where} must be an integer, got {raw!r}")
+        return raw
+    if hint is bool:
+        if not isinstance(raw, bool):
+            raise ValueError(f"{where} must be true or false, got {raw!r}")
+        return raw
+    if hint is str:
+        if not isinstance(raw, str):
+            raise ValueError(f"{where} must be a string, got {raw!r}")
+        return raw
+    raise ValueError(f"{where}: unsupported type {hint!r}")
