@@ -5,4 +5,5 @@ set -e
 source /opt/ros/jazzy/setup.bash
 # shellcheck disable=SC1091
 source /rampgame/ros_ws/install/setup.bash
+export RAMPGAME_REPO=/rampgame
 exec "$@"

@@ -2,6 +2,7 @@
 # ros_ws/install sourced, so that `import rclpy, libsumo, rampgame_msgs` and the installed
 # executables work. scripts/bootstrap.sh must have run first.
 _rampgame_repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+export RAMPGAME_REPO="$_rampgame_repo"
 export VIRTUAL_ENV="$_rampgame_repo/.venv"
 export PATH="$VIRTUAL_ENV/bin:$PATH"
 export AMENT_PREFIX_PATH="$VIRTUAL_ENV${AMENT_PREFIX_PATH:+:$AMENT_PREFIX_PATH}"

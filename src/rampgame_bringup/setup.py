@@ -12,6 +12,7 @@ setup(
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml")),
+        ("share/" + package_name + "/data/moves", glob("data/moves/*")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -20,6 +21,9 @@ setup(
     description="Experiment runner, launch scripts, scenario configs, metrics and report of rampgame.",
     license="Apache-2.0",
     entry_points={
-        "console_scripts": ["rampgame = rampgame_bringup.cli:main"],
+        "console_scripts": [
+            "rampgame = rampgame_bringup.cli:main",
+            "run_recorder = rampgame_bringup.recorder_node:main",
+        ],
     },
 )

@@ -20,6 +20,9 @@ setup(
     description="Game-theory ramp-merging strategy (pure Python) and the CAV agent nodes.",
     license="Apache-2.0",
     entry_points={
-        "console_scripts": [],
+        "console_scripts": [
+            "cav_fleet = rampgame_cav.fleet_node:fleet_main",
+            "cav_agent = rampgame_cav.fleet_node:agent_main",
+        ],
     },
 )

@@ -1,10 +1,50 @@
-"""The ``rampgame`` command line."""
+"""The ``rampgame`` command line: run one scenario, sweep the paper's grid, report, analyse a bag.
+
+Exit codes: 0 success, 1 a run failed, 2 bad input (the message names the field and the
+allowed range; nothing is written).
+"""
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
+
+from rampgame_bringup.runner import MODES, RunSpec, run_direct_mode, run_ros_mode
+
+def launch_script() -> Path:
+    """scripts/launch.sh of the checkout (RAMPGAME_REPO, set by scripts/env.sh and the Docker image)."""
+    repo = os.environ.get("RAMPGAME_REPO")
+    if not repo or not (Path(repo) / "scripts" / "launch.sh").is_file():
+        raise ValueError("RAMPGAME_REPO does not name a rampgame checkout: source scripts/env.sh first")
+    return Path(repo) / "scripts" / "launch.sh"
+
+
+def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
+    parser.add_argument("--mode", choices=MODES, default="ros", help="ros: the DDS graph as processes; "
+                        "direct: bridge core and agents in this process (default ros)")
+    parser.add_argument("--duration", type=float, default=1800.0, help="demand window, s (default 1800)")
+    parser.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
+    parser.add_argument("--strategy", default="game_theory", help="strategy name or package.module:Class")
+    parser.add_argument("--strategy-config", type=Path, help="strategy parameter YAML")
+    parser.add_argument("--fleets", type=int, default=1, help="cav_fleet processes in ros mode (default 1)")
+
+
+def _spec_from(args: argparse.Namespace, demand: float, penetration: float, seed: int, out: Path) -> RunSpec:
+    return RunSpec(demand=demand, penetration=penetration, seed=seed, out=out, duration=args.duration,
+                   mode=args.mode, config=args.config, strategy=args.strategy,
+                   strategy_config=args.strategy_config, bag=getattr(args, "bag", None), fleets=args.fleets)
+
+
+def _run(args: argparse.Namespace) -> int:
+    spec = _spec_from(args, args.demand, args.penetration, args.seed, args.out)
+    spec.scenario()  # validate before anything is written
+    metrics = run_direct_mode(spec) if spec.mode == "direct" else run_ros_mode(spec, launch_script())
+    print(f"ramp {metrics['ramp']['avg_speed_mps']:.2f} m/s, mainline {metrics['mainline']['avg_speed_mps']:.2f} m/s, "
+          f"collisions {metrics['collisions']}, sim {metrics['sim_time_s']:.0f} s in {metrics['wall_time_s']:.0f} s "
+          f"-> {args.out / 'metrics.json'}")
+    return 0
 
 
 def _smoke(args: argparse.Namespace) -> int:
@@ -18,8 +58,18 @@ def _smoke(args: argparse.Namespace) -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of every subcommand."""
-    parser = argparse.ArgumentParser(prog="rampgame", description=__doc__)
+    parser = argparse.ArgumentParser(prog="rampgame", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
+
+    run = sub.add_parser("run", help="run one scenario into DIR/metrics.json")
+    run.add_argument("--demand", type=float, required=True, help="veh/h, e.g. 1400, 2400, 3400")
+    run.add_argument("--penetration", type=float, required=True, help="CAV share in [0, 1]")
+    run.add_argument("--seed", type=int, default=1)
+    run.add_argument("--bag", type=Path, help="record every topic to this MCAP rosbag2 (ros mode)")
+    run.add_argument("--out", type=Path, required=True)
+    _add_run_arguments(run)
+    run.set_defaults(handler=_run)
+
     smoke = sub.add_parser("smoke", help="a short all-legacy SUMO scenario (checks the stack)")
     smoke.add_argument("--flow", type=float, default=1400.0, help="demand, veh/h (default 1400)")
     smoke.add_argument("--duration", type=float, default=120.0, help="demand window, s (default 120)")
@@ -32,7 +82,11 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``rampgame`` console script."""
     args = build_parser().parse_args(argv)
-    return args.handler(args)
+    try:
+        return args.handler(args)
+    except ValueError as error:
+        print(f"rampgame: {error}", file=sys.stderr)
+        return 2
 
 
 if __name__ == "__main__":

@@ -19,11 +19,11 @@ import time
 from pathlib import Path
 
 import rclpy
-from builtin_interfaces.msg import Time
 from rampgame_msgs.msg import CavCommands, RadarDetections, RunStatus, ScenarioInfo, StepInfo, VehicleStates
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
@@ -31,17 +31,12 @@ from rosgraph_msgs.msg import Clock
 from sumo_bridge.core import BridgeCore, Command, StepData
 from sumo_bridge.parameters import config_mapping_from_parameters, declare_config_parameters
 from sumo_bridge.protocol import (CLOCK_QOS, LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_CLOCK, TOPIC_COMMANDS,
-                                  TOPIC_LEGACY_STATES, TOPIC_RADAR, TOPIC_RUN_STATUS, TOPIC_SCENARIO, TOPIC_STEP)
+                                  TOPIC_LEGACY_STATES, TOPIC_RADAR, TOPIC_RUN_STATUS, TOPIC_SCENARIO, TOPIC_STEP,
+                                  stamp)
 from sumo_bridge.scenario import ScenarioConfig
 
 NO_LANE_CHANGE = CavCommands.NO_LANE_CHANGE
 FREE_RUN_BURST = 200  # steps advanced per timer tick while no CAV is active
-
-
-def stamp(time_s: float) -> Time:
-    """builtin_interfaces/Time of a simulation time in seconds."""
-    sec = int(time_s)
-    return Time(sec=sec, nanosec=int(round((time_s - sec) * 1e9)))
 
 
 def vehicle_states(data: StepData, mask, frame_id: str = "merge") -> VehicleStates:
@@ -121,6 +116,9 @@ class SumoBridgeNode(Node):
         self.declare_parameter("agent_hosts", 1, ParameterDescriptor(
             description="agent processes (fleets, single agents) to wait for before step 0; 0: do not wait",
             integer_range=[IntegerRange(from_value=0, to_value=64, step=1)]))
+        self.declare_parameter("observers", 0, ParameterDescriptor(
+            description="extra subscribers of /legacy_states (recorders) to wait for before step 0",
+            integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
         self.declare_parameter("startup_timeout", 30.0, ParameterDescriptor(
             description="s of wall time to wait for the agent hosts before starting anyway"))
         scenario = ScenarioConfig.from_mapping(config_mapping_from_parameters(self, "scenario", self._names))
@@ -144,6 +142,7 @@ class SumoBridgeNode(Node):
         self._wall_start = time.monotonic()
         has_cavs = any(d.is_cav for d in self.core.departures)
         self._agent_hosts = self.get_parameter("agent_hosts").value if has_cavs else 0
+        self._observers = self.get_parameter("observers").value
         self._startup_deadline = time.monotonic() + self.get_parameter("startup_timeout").value
         self.started = False
         self._publish_scenario()
@@ -183,7 +182,8 @@ class SumoBridgeNode(Node):
 
     def _start_when_agents_ready(self) -> None:
         hosts = self._agent_hosts
-        ready = self.count_subscribers(TOPIC_STEP) >= hosts and self.count_publishers(TOPIC_COMMANDS) >= hosts
+        ready = (self.count_subscribers(TOPIC_STEP) >= hosts and self.count_publishers(TOPIC_COMMANDS) >= hosts
+                 and self.count_subscribers(TOPIC_LEGACY_STATES) >= self._observers)
         if not ready and time.monotonic() < self._startup_deadline:
             return
         if not ready:
@@ -219,10 +219,9 @@ class SumoBridgeNode(Node):
         for vehicle_id, reason in outcome.rejected:
             self.get_logger().warning(f"step {self.core.current.step - 1}: rejected command for {vehicle_id}: {reason}")
         self._commands, self._answered, self._declared = [], set(), []
+        self._publish_step()  # the final step's states too: recorders see the run to its end
         if self.core.finished:
             self._finish()
-        else:
-            self._publish_step()
 
     def _publish_step(self) -> None:
         data = self.core.current
@@ -283,9 +282,11 @@ def main(args: list[str] | None = None) -> None:
         print(f"sumo_bridge: {error}", file=sys.stderr)
         rclpy.try_shutdown()
         sys.exit(2)
+    executor = EventsExecutor()
+    executor.add_node(node)
     try:
         while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
+            executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -23,12 +23,16 @@ _STREAM_DEPARTURES, _STREAM_DRIVERS, _STREAM_CAVS = 1, 2, 3
 
 @dataclass(frozen=True)
 class DriverTypeRange:
-    """Uniform ranges ``(low, high)`` of the legacy drivers' SUMO parameters."""
+    """Uniform ranges ``(low, high)`` of the legacy drivers' SUMO parameters.
+
+    Defaults are the baseline calibration of docs/scenario.md (sigma, lcCooperative and
+    lcAssertive fitted so that the all-legacy runs approach the paper's baseline speeds).
+    """
 
     speed_factor: tuple[float, float] = (0.9, 1.1)
-    sigma: tuple[float, float] = (0.3, 0.7)
-    lc_cooperative: tuple[float, float] = (0.0, 1.0)
-    lc_assertive: tuple[float, float] = (1.0, 1.0)
+    sigma: tuple[float, float] = (0.5, 0.9)
+    lc_cooperative: tuple[float, float] = (0.5, 1.0)
+    lc_assertive: tuple[float, float] = (0.3, 0.3)
     lc_impatience: tuple[float, float] = (0.0, 0.0)
 
     def __post_init__(self) -> None:
@@ -49,7 +53,7 @@ class DemandSpec:
 
     flow_veh_per_h: float = 3400.0
     duration: float = 1800.0
-    ramp_share: float = 0.3
+    ramp_share: float = 0.45  # calibrated (docs/scenario.md)
     penetration: float = 0.0
     seed: int = 1
     ramp_depart_speed: float = 15.0

@@ -85,8 +85,9 @@ def build_frame(net_file: Path, routes: Routes) -> MergeFrame:
         raise ValueError(f"network file {net_file} does not exist")
     try:
         net = sumolib.net.readNet(str(net_file))
-    except (OSError, xml.sax.SAXException) as error:
-        raise ValueError(f"cannot read network file {net_file}: {error}") from error
+    except (OSError, xml.sax.SAXException, KeyError, AttributeError, ValueError) as error:
+        # sumolib's SAX handlers raise KeyError/AttributeError on elements missing attributes
+        raise ValueError(f"cannot read network file {net_file}: {type(error).__name__}: {error}") from error
     edges = {}
     for edge_id in (*routes.ramp, *routes.mainline):
         if not net.hasEdge(edge_id):

@@ -29,6 +29,7 @@ MAINLINE_IN_EDGE = "mainline_in"
 MERGE_EDGE = "merge_zone"
 MAINLINE_OUT_EDGE = "mainline_out"
 RAMP_LATERAL_OFFSET_M = 10.0
+LANE_WIDTH = 3.2  # SUMO's default lane width, m
 _GENERATED_HEADER = re.compile(r"<!-- generated on .*?-->", re.DOTALL)
 
 
@@ -66,7 +67,7 @@ def plain_xml(geometry: NetworkGeometry) -> dict[str, str]:
     exit_x = zone_end + g.downstream_length
     nodes = [
         ("mainline_start", -g.mainline_upstream_length, 0.0),
-        ("ramp_start", -ramp_dx, -RAMP_LATERAL_OFFSET_M),
+        ("ramp_start", -ramp_dx, -(n + 0.5) * LANE_WIDTH - RAMP_LATERAL_OFFSET_M),
         ("merge", 0.0, 0.0),
         ("zone_end", zone_end, 0.0),
         ("exit", exit_x, 0.0),
@@ -81,8 +82,14 @@ def plain_xml(geometry: NetworkGeometry) -> dict[str, str]:
     edge_lines = [
         f'    <edge id="{eid}" from="{a}" to="{b}" numLanes="{lanes}" priority="{prio}" '
         f'speed="{g.speed_limit:.3f}" spreadType="right"/>'
-        for eid, a, b, lanes, prio in edges
+        for eid, a, b, lanes, prio in edges if eid != RAMP_EDGE
     ]
+    # the ramp is drawn into the start of the acceleration lane (the lane right of the mainline)
+    lane_y = -(n + 0.5) * LANE_WIDTH
+    edge_lines.append(
+        f'    <edge id="{RAMP_EDGE}" from="ramp_start" to="merge" numLanes="1" priority="1" '
+        f'speed="{g.speed_limit:.3f}" spreadType="center" length="{g.ramp_length:.3f}" '
+        f'shape="{-ramp_dx:.3f},{lane_y - RAMP_LATERAL_OFFSET_M:.3f} 0.000,{lane_y:.3f}"/>')
     connection_lines = [f'    <connection from="{RAMP_EDGE}" to="{MERGE_EDGE}" fromLane="0" toLane="0"/>']
     connection_lines += [
         f'    <connection from="{MAINLINE_IN_EDGE}" to="{MERGE_EDGE}" fromLane="{i}" toLane="{i + 1}"/>'

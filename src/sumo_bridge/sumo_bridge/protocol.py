@@ -8,6 +8,7 @@ See docs/architecture.md for one step's sequence.
 
 from __future__ import annotations
 
+from builtin_interfaces.msg import Time
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
 TOPIC_CLOCK = "/clock"
@@ -28,3 +29,9 @@ LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=R
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)
+
+
+def stamp(time_s: float) -> Time:
+    """builtin_interfaces/Time of a simulation time in seconds."""
+    sec = int(time_s)
+    return Time(sec=sec, nanosec=int(round((time_s - sec) * 1e9)))

@@ -87,7 +87,9 @@ class Radar:
         ego_s = s[cav_index]
         query = (lane[cav_index][:, None] + offsets[None, :]) * stride + ego_s[:, None]   # (n_cav, lanes)
         ahead = np.searchsorted(sorted_key, query, side="right")
-        behind = np.searchsorted(sorted_key, query, side="left") - 1
+        # behind: in the ego's lane the vehicle before it; in other lanes also one exactly
+        # beside it (same s), which the rear sensor covers: no blind spot alongside
+        behind = np.where(offsets[None, :] == 0, np.searchsorted(sorted_key, query, side="left"), ahead) - 1
         ahead_ok = ahead < len(order)
         behind_ok = behind >= 0
         ahead_target = order[np.minimum(ahead, len(order) - 1)]

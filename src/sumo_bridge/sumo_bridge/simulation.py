@@ -104,7 +104,10 @@ class SumoSimulation:
             args += ["--tripinfo-output", str(options.tripinfo_file), "--device.emissions.probability", "1"]
         if options.gui:
             args += ["--start", "--quit-on-end"]
-        self._api.start(args)
+        try:
+            self._api.start(args)
+        except self._api.TraCIException as error:
+            raise RuntimeError(f"SUMO refused the scenario (its error is printed above): {error}") from error
         self._sim_vars = (
             tc.VAR_TIME, tc.VAR_DEPARTED_VEHICLES_IDS, tc.VAR_ARRIVED_VEHICLES_IDS,
             tc.VAR_COLLIDING_VEHICLES_IDS, tc.VAR_TELEPORT_STARTING_VEHICLES_IDS,

@@ -34,6 +34,8 @@ class StrategyConfig:
     consensus_k: float = 0.5             # 1/s^2, k_ij (a_ij = 1 for a followed vehicle)
     consensus_gamma: float = 2.5         # s, gamma_i
     speed_gain: float = 0.5              # 1/s, free-road tracking of desired_speed
+    # perception
+    track_coast_steps: int = 25          # a missed radar track is kept this many steps, extrapolated
     # conflict prediction (Eq. 2)
     conflict_horizon: float = 2.0        # s, projection horizon (the paper's literal value: one step)
     safe_distance: float = 5.0           # m, D_safe at standstill
@@ -89,6 +91,8 @@ class StrategyConfig:
         if self.identification_timeout_steps < 1:
             raise ValueError(f"strategy.identification_timeout_steps must be >= 1, "
                              f"got {self.identification_timeout_steps}")
+        if self.track_coast_steps < 0:
+            raise ValueError(f"strategy.track_coast_steps must be >= 0, got {self.track_coast_steps}")
         if self.cooperative_info_max_age_steps < 1:
             raise ValueError(f"strategy.cooperative_info_max_age_steps must be >= 1, "
                              f"got {self.cooperative_info_max_age_steps}")

@@ -49,10 +49,12 @@ class V2VKind(IntEnum):
     RESPONSE = 1
 
 
-def _require_finite(owner: str, **values: float) -> None:
-    for name, value in values.items():
-        if not math.isfinite(value):
-            raise ValueError(f"{owner}.{name} must be finite, got {value}")
+def _not_finite(owner: str, **values: float) -> ValueError:
+    bad = {name: value for name, value in values.items() if not math.isfinite(value)}
+    return ValueError(f"{owner}: {', '.join(f'{n} must be finite, got {v}' for n, v in bad.items())}")
+
+
+_isfinite = math.isfinite
 
 
 @dataclass(slots=True)
@@ -68,7 +70,9 @@ class EgoState:
     length: float        # m
 
     def __post_init__(self) -> None:
-        _require_finite("ego", s=self.s, speed=self.speed, acceleration=self.acceleration, length=self.length)
+        if not (_isfinite(self.s) and _isfinite(self.speed) and _isfinite(self.acceleration)
+                and _isfinite(self.length)):
+            raise _not_finite("ego", s=self.s, speed=self.speed, acceleration=self.acceleration, length=self.length)
         if self.speed < 0:
             raise ValueError(f"ego.speed must be >= 0, got {self.speed}")
         if self.length <= 0:
@@ -86,7 +90,8 @@ class Detection:
     length: float      # m
 
     def __post_init__(self) -> None:
-        _require_finite("detection", distance=self.distance, range_rate=self.range_rate, length=self.length)
+        if not (_isfinite(self.distance) and _isfinite(self.range_rate) and _isfinite(self.length)):
+            raise _not_finite("detection", distance=self.distance, range_rate=self.range_rate, length=self.length)
         if self.length <= 0:
             raise ValueError(f"detection.length must be > 0, got {self.length}")
 
@@ -109,7 +114,9 @@ class V2VMessage:
     cost_follow: float  # sender's cost of following the recipient; NaN when it has none
 
     def __post_init__(self) -> None:
-        _require_finite("v2v", s=self.s, speed=self.speed, acceleration=self.acceleration, length=self.length)
+        if not (_isfinite(self.s) and _isfinite(self.speed) and _isfinite(self.acceleration)
+                and _isfinite(self.length)):
+            raise _not_finite("v2v", s=self.s, speed=self.speed, acceleration=self.acceleration, length=self.length)
         for name in ("cost_lead", "cost_follow"):
             value = getattr(self, name)
             if math.isinf(value) or (not math.isnan(value) and value < 0):
@@ -132,7 +139,8 @@ class Geometry:
     step_length: float = 0.02        # s
 
     def __post_init__(self) -> None:
-        _require_finite("geometry", merge_zone_length=self.merge_zone_length, step_length=self.step_length)
+        if not (_isfinite(self.merge_zone_length) and _isfinite(self.step_length)):
+            raise _not_finite("geometry", merge_zone_length=self.merge_zone_length, step_length=self.step_length)
         if self.merge_zone_length <= 0 or self.step_length <= 0 or self.mainline_lanes < 1:
             raise ValueError(f"invalid geometry {self}")
 

@@ -19,6 +19,7 @@ from rampgame_cav.strategy.lanes import is_lane_change_safe, neighbours
 from rampgame_cav.strategy.model import (LANE_RAMP, Decision, Detection, EgoState, GameRecord, GameType,
                                          Observation, Origin, OutgoingV2V, Role, V2VKind, V2VMessage)
 from rampgame_cav.strategy.players import PlayerKind, PlayerRegistry
+from rampgame_cav.strategy.tracking import TrackMemory
 
 NAN = math.nan
 
@@ -44,11 +45,14 @@ class GameTheoryStrategy:
         self.config = config or StrategyConfig()
         self.players = PlayerRegistry(self.config.identification_timeout_steps,
                                       self.config.cooperative_info_max_age_steps)
+        self.tracks: TrackMemory | None = None
 
     def decide(self, observation: Observation) -> Decision:
         """Run modules 1-6 for one step: the command, the V2V to send and the games played."""
         cfg, ego, geometry, step = self.config, observation.ego, observation.geometry, observation.step
-        detections = observation.detections
+        if self.tracks is None:
+            self.tracks = TrackMemory(cfg.track_coast_steps, geometry.step_length)
+        detections = self.tracks.update(step, observation.detections)
         for message in observation.v2v:
             self.players.receive(message)
         self.players.forget_old(step)

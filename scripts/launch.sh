@@ -1,0 +1,63 @@
+#!/usr/bin/env bash
+# Start the rampgame graph as separate processes and wait for the run to end:
+#   sumo_bridge, N x cav_fleet (partitioned by vehicle id), and run_recorder (metrics; the bag
+#   with --bag). Every process gets its parameters from one ROS 2 parameter file.
+# Uses `ros2 run` where the ROS 2 CLI exists, the installed executables otherwise.
+# Ctrl-C (or any child failing) stops every child; exit code: the bridge's.
+#
+#   scripts/launch.sh --params graph_params.yaml --out DIR [--fleets N] [--bag PATH]
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+params="" out="" fleets=1 bag=""
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --params) params=$2; shift 2 ;;
+    --out) out=$2; shift 2 ;;
+    --fleets) fleets=$2; shift 2 ;;
+    --bag) bag=$2; shift 2 ;;
+    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    *) echo "launch.sh: unknown argument $1" >&2; exit 2 ;;
+  esac
+done
+[ -n "$params" ] && [ -f "$params" ] || { echo "launch.sh: --params FILE is required" >&2; exit 2; }
+[ -n "$out" ] || { echo "launch.sh: --out DIR is required" >&2; exit 2; }
+[[ "$fleets" =~ ^[1-9][0-9]*$ ]] || { echo "launch.sh: --fleets must be a positive integer" >&2; exit 2; }
+mkdir -p "$out"
+
+# shellcheck source=scripts/env.sh
+source "$repo/scripts/env.sh"
+
+pids=()
+start() { # start NAME PKG EXE [ARGS...]: one child, its output in $out/NAME.log
+  local name=$1 pkg=$2 exe=$3
+  shift 3
+  ( rampgame_exec "$pkg" "$exe" "$@" ) > "$out/$name.log" 2>&1 &
+  pids+=("$!")
+}
+stop_all() {
+  local pid
+  for pid in "${pids[@]}"; do kill -INT "$pid" 2>/dev/null || true; done
+  for pid in "${pids[@]}"; do wait "$pid" 2>/dev/null || true; done
+}
+trap 'stop_all; exit 130' INT TERM
+
+recorder_args=(--ros-args --params-file "$params" -p "output_dir:=$out")
+[ -n "$bag" ] && recorder_args+=(-p "bag:=$bag")
+start recorder rampgame_bringup run_recorder "${recorder_args[@]}"
+recorder_pid=${pids[0]}
+for ((i = 0; i < fleets; i++)); do
+  start "fleet$i" rampgame_cav cav_fleet --ros-args --params-file "$params" -r "__node:=cav_fleet_$i" \
+    -p "partition_index:=$i"
+done
+start bridge sumo_bridge sumo_bridge --ros-args --params-file "$params" -p "observers:=1"
+bridge_pid=${pids[-1]}
+
+status=0
+wait "$bridge_pid" || status=$?
+# the others end by themselves when the run finishes; give them a bounded moment
+for pid in "${pids[@]}"; do
+  for _ in $(seq 1 100); do kill -0 "$pid" 2>/dev/null || break; sleep 0.1; done
+done
+stop_all
+wait "$recorder_pid" 2>/dev/null || true
+exit "$status"

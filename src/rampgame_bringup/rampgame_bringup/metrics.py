@@ -1,0 +1,155 @@
+"""Per-class metrics of one run from the per-step vehicle states (paper, Tables 4-5).
+
+A :class:`MetricsCollector` observes every step's ground truth (from StepData in direct mode,
+from /legacy_states + /cav_states in the ROS graph, or from a recorded bag) and accumulates:
+vehicle-miles and vehicle-hours per class (ramp / mainline, by where the vehicle entered),
+each vehicle's 1 Hz speed trace (for MOVES fuel), stops, time-to-collision to the leader,
+and where ramp vehicles merged. Sums are exact per step (``math.fsum``), so the result does
+not depend on the order vehicles arrive in: both modes give the same bytes.
+"""
+
+from __future__ import annotations
+
+import math
+import xml.etree.ElementTree as ET
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from rampgame_bringup.moves import METERS_PER_MILE, MovesModel
+
+ORIGIN_RAMP = 1
+LANE_RAMP = -1
+CLASSES = {0: "mainline", 1: "ramp"}
+STOP_SPEED = 0.1  # m/s
+TTC_LOW = 1.5     # s, counted as a low-TTC vehicle-step
+
+
+@dataclass
+class _ClassTotals:
+    distance: list[float] = field(default_factory=list)  # m, per step
+    time: list[float] = field(default_factory=list)      # s, per step
+
+
+class MetricsCollector:
+    """Accumulates one run's metrics step by step."""
+
+    def __init__(self, step_length: float, merge_zone_length: float) -> None:
+        self.step_length = step_length
+        self.merge_zone_length = merge_zone_length
+        self._per_second = max(1, round(1.0 / step_length))
+        self._totals = {name: _ClassTotals() for name in CLASSES.values()}
+        self.origin: dict[str, int] = {}
+        self.traces: dict[str, list[float]] = {}
+        self.stops: dict[str, int] = {}
+        self._stopped: set[str] = set()
+        self._last_lane: dict[str, int] = {}
+        self.merge_s: dict[str, float] = {}
+        self.min_ttc = math.inf
+        self.low_ttc_steps = 0
+        self.steps = 0
+
+    def observe(self, step: int, ids: Sequence[str], origin: Sequence[int], lane: Sequence[int],
+                s: Sequence[float], speed: Sequence[float]) -> None:
+        """One step's states (any vehicle order)."""
+        self.steps += 1
+        dt = self.step_length
+        sample = step % self._per_second == 0
+        per_class: dict[int, list[float]] = {0: [], 1: []}
+        for i, vid in enumerate(ids):
+            o, v = int(origin[i]), float(speed[i])
+            self.origin.setdefault(vid, o)
+            per_class[o].append(v)
+            if sample:
+                self.traces.setdefault(vid, []).append(v)
+            if v < STOP_SPEED:
+                if vid not in self._stopped:
+                    self._stopped.add(vid)
+                    self.stops[vid] = self.stops.get(vid, 0) + 1
+            else:
+                self._stopped.discard(vid)
+            previous = self._last_lane.get(vid)
+            ln = int(lane[i])
+            if previous == LANE_RAMP and ln != LANE_RAMP:
+                self.merge_s[vid] = float(s[i])
+            self._last_lane[vid] = ln
+        for o, speeds in per_class.items():
+            totals = self._totals[CLASSES[o]]
+            totals.distance.append(math.fsum(speeds) * dt)
+            totals.time.append(len(speeds) * dt)
+        self._observe_ttc(np.asarray(lane, dtype=np.int64), np.asarray(s, dtype=float),
+                          np.asarray(speed, dtype=float))
+
+    def _observe_ttc(self, lane: np.ndarray, s: np.ndarray, speed: np.ndarray) -> None:
+        if len(s) < 2:
+            return
+        order = np.lexsort((s, lane))
+        lane_o, s_o, v_o = lane[order], s[order], speed[order]
+        same = lane_o[1:] == lane_o[:-1]
+        gap = s_o[1:] - s_o[:-1] - 5.0  # leader's front minus follower's front minus a 5 m car
+        closing = v_o[:-1] - v_o[1:]
+        mask = same & (closing > 0)
+        if mask.any():
+            ttc = gap[mask] / closing[mask]
+            self.min_ttc = min(self.min_ttc, float(ttc.min()))
+            self.low_ttc_steps += int((ttc < TTC_LOW).sum())
+
+    def result(self, moves: MovesModel) -> dict[str, dict[str, float]]:
+        """Per-class speed, fuel, travel time and stops (the metrics.json class sections)."""
+        out: dict[str, dict[str, float]] = {}
+        for o, name in CLASSES.items():
+            vehicles = sorted(v for v, origin in self.origin.items() if origin == o)
+            totals = self._totals[name]
+            distance, time = math.fsum(totals.distance), math.fsum(totals.time)
+            fuel = math.fsum(moves.fuel_grams(np.array(self.traces.get(v, []))) for v in vehicles)
+            out[name] = {
+                "vehicles": len(vehicles),
+                "avg_speed_mps": distance / time if time else math.nan,
+                "fuel_g_per_mile": fuel / (distance / METERS_PER_MILE) if distance else math.nan,
+                "vmt_miles": distance / METERS_PER_MILE,
+                "vht_hours": time / 3600.0,
+                "stops_per_vehicle": (sum(self.stops.get(v, 0) for v in vehicles) / len(vehicles)
+                                      if vehicles else math.nan),
+            }
+        merges = np.array(sorted(self.merge_s.values()))
+        out["merge"] = {
+            "merged": len(merges),
+            "within_zone": int(((merges >= 0) & (merges < self.merge_zone_length)).sum()) if len(merges) else 0,
+            "s_mean_m": float(merges.mean()) if len(merges) else math.nan,
+            "s_min_m": float(merges.min()) if len(merges) else math.nan,
+            "s_max_m": float(merges.max()) if len(merges) else math.nan,
+        }
+        out["safety"] = {"min_ttc_s": self.min_ttc, "low_ttc_vehicle_steps": self.low_ttc_steps}
+        return out
+
+
+@dataclass(frozen=True)
+class TripSummary:
+    """SUMO's own view of a class (tripinfo): for cross-checks and HBEFA fuel."""
+
+    vehicles: int
+    avg_speed_mps: float       # sum routeLength / sum duration
+    travel_time_s: float       # mean duration
+    depart_delay_s: float      # mean insertion delay
+    hbefa_fuel_g_per_mile: float
+
+
+def tripinfo_summary(tripinfo: Path, origin_of) -> dict[str, TripSummary]:
+    """Per-class summary of SUMO's tripinfo output (``origin_of(vehicle id) -> 0 or 1``)."""
+    rows: dict[str, list[tuple[float, float, float, float]]] = {name: [] for name in CLASSES.values()}
+    for trip in ET.parse(tripinfo).getroot().iter("tripinfo"):
+        emissions = trip.find("emissions")
+        fuel_mg = float(emissions.get("fuel_abs")) if emissions is not None else math.nan
+        rows[CLASSES[origin_of(trip.get("id"))]].append(
+            (float(trip.get("routeLength")), float(trip.get("duration")), float(trip.get("departDelay")), fuel_mg))
+    out = {}
+    for name, r in rows.items():
+        if not r:
+            out[name] = TripSummary(0, math.nan, math.nan, math.nan, math.nan)
+            continue
+        length, duration, delay, fuel = (math.fsum(c) for c in zip(*r))
+        out[name] = TripSummary(len(r), length / duration, duration / len(r), delay / len(r),
+                                (fuel / 1000.0) / (length / METERS_PER_MILE))
+    return out

@@ -1,0 +1,88 @@
+"""Fuel from a 1 Hz speed trace the way the paper did (US EPA MOVES operating-mode binning).
+
+Rates and road-load coefficients: MOVESTAR (Wang, Wu, Scora, arXiv:2008.04986), shipped in
+``share/rampgame_bringup/data/moves``. Method: scaled tractive power per second from speed and
+acceleration (central difference), an operating mode per second, that mode's CO2 rate for one
+second, fuel from the carbon balance of gasoline, divided by the distance in miles.
+"""
+
+from __future__ import annotations
+
+import csv
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from ament_index_python.packages import get_package_share_directory
+
+MPS_TO_MPH = 3600.0 / 1609.344
+METERS_PER_MILE = 1609.344
+FUEL_PER_CO2 = (12.0 / 44.0) / (12.0 / 13.78)  # g gasoline per g CO2 (carbon fractions)
+PASSENGER_CAR = 21
+
+
+def data_dir() -> Path:
+    """Folder of the installed MOVES CSV files."""
+    return Path(get_package_share_directory("rampgame_bringup")) / "data" / "moves"
+
+
+@dataclass(frozen=True)
+class MovesModel:
+    """Operating-mode CO2 rates (g/h) and road-load coefficients of one source type."""
+
+    co2_g_per_h: dict[int, float]
+    a: float
+    b: float
+    c: float
+    mass: float
+    fixed_mass: float
+
+    @classmethod
+    def load(cls, source_type: int = PASSENGER_CAR, folder: Path | None = None) -> "MovesModel":
+        """Read the shipped tables (passenger car by default)."""
+        folder = folder or data_dir()
+        rates_file = "opmode_rates_light_duty_vehicle.csv" if source_type == PASSENGER_CAR \
+            else "opmode_rates_light_duty_truck.csv"
+        with open(folder / rates_file, newline="") as f:
+            rates = {int(row["opmode"]): float(row["co2_g_per_h"]) for row in csv.DictReader(f)}
+        with open(folder / "road_load_coefficients.csv", newline="") as f:
+            row = next(r for r in csv.DictReader(f) if int(r["Source TypeID"]) == source_type)
+        return cls(rates, float(row["A"]), float(row["B"]), float(row["C"]), float(row["M"]), float(row["f"]))
+
+    def vsp(self, speed: np.ndarray, accel: np.ndarray) -> np.ndarray:
+        """Scaled tractive power (kW/tonne, zero grade) per second."""
+        return (self.a * speed + self.b * speed ** 2 + self.c * speed ** 3 + self.mass * accel * speed) \
+            / self.fixed_mass
+
+    def operating_modes(self, speed: np.ndarray) -> np.ndarray:
+        """MOVES operating mode of each second of a 1 Hz speed trace (m/s)."""
+        accel = np.gradient(speed) if len(speed) > 1 else np.zeros_like(speed)
+        vsp = self.vsp(speed, accel)
+        mph, mphps = speed * MPS_TO_MPH, accel * MPS_TO_MPH
+        modes = np.empty(len(speed), dtype=np.int64)
+        low = np.digitize(vsp, [0, 3, 6, 9, 12])                  # 11..16
+        mid = np.digitize(vsp, [0, 3, 6, 9, 12, 18, 24, 30])      # 21..25, 27..30
+        high = np.digitize(vsp, [6, 12, 18, 24, 30])              # 33, 35, 37..40
+        modes[:] = np.where(mph < 25, 11 + low, np.where(mph < 50, _MID_MODES[mid], _HIGH_MODES[high]))
+        modes[(mph >= -1) & (mph < 1)] = 1
+        hard = mphps <= -2.0
+        sustained = np.zeros(len(speed), dtype=bool)
+        for i in range(2, len(speed)):
+            sustained[i] = mphps[i] < -1 and mphps[i - 1] < -1 and mphps[i - 2] < -1
+        modes[hard | sustained] = 0
+        return modes
+
+    def co2_grams(self, speed: np.ndarray) -> float:
+        """CO2 (g) of a 1 Hz speed trace."""
+        if len(speed) == 0:
+            return 0.0
+        rates = np.array([self.co2_g_per_h[m] for m in self.operating_modes(np.asarray(speed, float))])
+        return float(rates.sum() / 3600.0)
+
+    def fuel_grams(self, speed: np.ndarray) -> float:
+        """Fuel (g of gasoline) of a 1 Hz speed trace."""
+        return self.co2_grams(speed) * FUEL_PER_CO2
+
+
+_MID_MODES = np.array([21, 22, 23, 24, 25, 27, 28, 29, 30])
+_HIGH_MODES = np.array([33, 35, 37, 38, 39, 40])

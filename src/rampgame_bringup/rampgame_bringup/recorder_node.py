@@ -1,0 +1,131 @@
+"""The ``run_recorder`` node: metrics from the graph's ground-truth topics, and the bag.
+
+It pairs /legacy_states and /cav_states of each step into the MetricsCollector (the same
+one direct mode feeds from StepData) and, with ``bag`` set, writes every topic of the graph
+to an MCAP rosbag2. When /run_status says the run finished it writes
+``<output_dir>/recorder_metrics.json``, closes the bag and exits.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import time
+from pathlib import Path
+
+import rclpy
+from rampgame_msgs.msg import (CavCommands, GameDecisions, GameInvitations, GameResponses, RadarDetections,
+                               RunStatus, ScenarioInfo, StepInfo, VehicleStates)
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.serialization import deserialize_message
+from rclpy.utilities import remove_ros_args
+from rosgraph_msgs.msg import Clock
+
+from rampgame_bringup.bag import BagWriter
+from rampgame_bringup.metrics import MetricsCollector
+from rampgame_bringup.moves import MovesModel
+from sumo_bridge import protocol as p
+
+RECORDED = {
+    p.TOPIC_CLOCK: (Clock, "rosgraph_msgs/msg/Clock", p.CLOCK_QOS),
+    p.TOPIC_SCENARIO: (ScenarioInfo, "rampgame_msgs/msg/ScenarioInfo", p.LATCHED_QOS),
+    p.TOPIC_STEP: (StepInfo, "rampgame_msgs/msg/StepInfo", p.STEP_QOS),
+    p.TOPIC_LEGACY_STATES: (VehicleStates, "rampgame_msgs/msg/VehicleStates", p.STEP_QOS),
+    p.TOPIC_CAV_STATES: (VehicleStates, "rampgame_msgs/msg/VehicleStates", p.STEP_QOS),
+    p.TOPIC_RADAR: (RadarDetections, "rampgame_msgs/msg/RadarDetections", p.STEP_QOS),
+    p.TOPIC_COMMANDS: (CavCommands, "rampgame_msgs/msg/CavCommands", p.STEP_QOS),
+    p.TOPIC_INVITATIONS: (GameInvitations, "rampgame_msgs/msg/GameInvitations", p.STEP_QOS),
+    p.TOPIC_RESPONSES: (GameResponses, "rampgame_msgs/msg/GameResponses", p.STEP_QOS),
+    p.TOPIC_DECISIONS: (GameDecisions, "rampgame_msgs/msg/GameDecisions", p.STEP_QOS),
+    p.TOPIC_RUN_STATUS: (RunStatus, "rampgame_msgs/msg/RunStatus", p.STEP_QOS),
+}
+
+
+class StatesPairer:
+    """Feeds a collector with each step's legacy and CAV states, in step order."""
+
+    def __init__(self) -> None:
+        self.collector: MetricsCollector | None = None
+        self._pending: dict[int, dict[str, VehicleStates]] = {}
+
+    def add(self, topic: str, msg: VehicleStates) -> None:
+        parts = self._pending.setdefault(msg.step, {})
+        parts[topic] = msg
+        if len(parts) == 2 and self.collector is not None:
+            legacy, cavs = parts[p.TOPIC_LEGACY_STATES], parts[p.TOPIC_CAV_STATES]
+            del self._pending[msg.step]
+            self.collector.observe(msg.step, [*legacy.id, *cavs.id], [*legacy.origin, *cavs.origin],
+                                   [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed])
+
+
+class RecorderNode(Node):
+    """Records the run: metrics always, the bag when ``bag`` is a path."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__("run_recorder", **kwargs)
+        self.declare_parameter("output_dir", "results/run")
+        self.declare_parameter("bag", "")
+        self.output_dir = Path(self.get_parameter("output_dir").value)
+        self.output_dir.mkdir(parents=True, exist_ok=True)
+        bag = self.get_parameter("bag").value
+        self.bag = BagWriter(Path(bag)) if bag else None
+        self.pairer = StatesPairer()
+        self.done = False
+        for topic, (msg_type, type_name, qos) in RECORDED.items():
+            self.create_subscription(msg_type, topic, self._callback(topic, msg_type, type_name), qos, raw=True)
+
+    def _callback(self, topic: str, msg_type, type_name: str):
+        def on_message(data: bytes) -> None:
+            if self.bag is not None:
+                self.bag.write(topic, type_name, time.time_ns(), data)
+            if topic in (p.TOPIC_LEGACY_STATES, p.TOPIC_CAV_STATES):
+                self.pairer.add(topic, deserialize_message(data, msg_type))
+            elif topic == p.TOPIC_SCENARIO:
+                info = deserialize_message(data, msg_type)
+                self.pairer.collector = MetricsCollector(info.step_length, info.merge_zone_length)
+            elif topic == p.TOPIC_RUN_STATUS and deserialize_message(data, msg_type).finished:
+                self._finish()
+        return on_message
+
+    def _finish(self) -> None:
+        if self.done:
+            return
+        self.done = True
+        result = self.pairer.collector.result(MovesModel.load()) if self.pairer.collector else {}
+        (self.output_dir / "recorder_metrics.json").write_text(json.dumps(result) + "\n")
+        self.close_bag()
+
+    def close_bag(self) -> None:
+        """Finish the bag (also on interruption)."""
+        if self.bag is not None:
+            self.bag.close()
+            self.bag = None
+
+    def destroy_node(self) -> None:
+        """Close the bag with the node."""
+        self.close_bag()
+        super().destroy_node()
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of ``run_recorder``."""
+    argv = sys.argv if args is None else args
+    argparse.ArgumentParser(prog="run_recorder", description="Record a run's metrics (and with the bag "
+                            "parameter, every topic to an MCAP rosbag2).").parse_args(remove_ros_args(argv)[1:])
+    rclpy.init(args=argv)
+    try:
+        node = RecorderNode()
+    except ValueError as error:
+        print(f"run_recorder: {error}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    try:
+        while rclpy.ok() and not node.done:
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()

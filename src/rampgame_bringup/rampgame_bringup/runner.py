@@ -1,0 +1,193 @@
+"""Run one scenario (direct mode in-process, or the ROS graph as separate processes) into metrics.json."""
+
+from __future__ import annotations
+
+import importlib.metadata
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import yaml
+
+from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_bringup.metrics import MetricsCollector, tripinfo_summary
+from rampgame_bringup.moves import MovesModel
+from rampgame_cav.strategy import StrategyConfig
+from sumo_bridge.core import BridgeCore, StepData
+from sumo_bridge.parameters import flatten
+from sumo_bridge.scenario import ScenarioConfig
+from sumo_bridge.simulation import sumo_version
+
+MODES = ("ros", "direct")
+
+
+@dataclass(frozen=True)
+class RunSpec:
+    """One run of the experiment."""
+
+    demand: float
+    penetration: float
+    seed: int
+    out: Path
+    duration: float = 1800.0
+    mode: str = "ros"
+    config: Path | None = None
+    strategy: str = "game_theory"
+    strategy_config: Path | None = None
+    bag: Path | None = None
+    fleets: int = 1
+    domain_id: int | None = None
+
+    def scenario(self) -> ScenarioConfig:
+        """The scenario: the YAML file (or the defaults) with this run's demand, CAV share and seed."""
+        base = ScenarioConfig.from_yaml(self.config) if self.config else ScenarioConfig()
+        return base.replace("demand", flow_veh_per_h=float(self.demand), penetration=float(self.penetration),
+                            seed=int(self.seed), duration=float(self.duration))
+
+    def strategy_parameters(self) -> StrategyConfig:
+        """The strategy's parameters (YAML file or defaults)."""
+        return StrategyConfig.from_yaml(self.strategy_config) if self.strategy_config else StrategyConfig()
+
+
+def software_versions() -> dict[str, str]:
+    """Versions that results depend on."""
+    names = ("ros-jazzy-rclpy", "libsumo", "numpy", "rosbags")
+    versions = {n: importlib.metadata.version(n) for n in names}
+    versions["eclipse-sumo"] = sumo_version()
+    versions["python"] = sys.version.split()[0]
+    return versions
+
+
+def assemble_metrics(spec: RunSpec, scenario: ScenarioConfig, collected: dict, bridge_summary: dict,
+                     tripinfo: Path, origin_of, wall_time: float) -> dict:
+    """The metrics.json document of a run."""
+    trips = tripinfo_summary(tripinfo, origin_of)
+    out: dict = {}
+    for name in ("ramp", "mainline"):
+        c, t = collected[name], trips[name]
+        out[name] = {**c, "fuel_g_per_mile_hbefa": t.hbefa_fuel_g_per_mile, "travel_time_s": t.travel_time_s,
+                     "depart_delay_s": t.depart_delay_s, "tripinfo_avg_speed_mps": t.avg_speed_mps}
+    out["merge"] = collected["merge"]
+    out["safety"] = collected["safety"]
+    out.update({
+        "collisions": bridge_summary["collisions"],
+        "cav_collisions": bridge_summary["cav_collisions"],
+        "teleports": bridge_summary["teleports"],
+        "cav_teleports": bridge_summary["cav_teleports"],
+        "emergency_brakes": bridge_summary["emergency_brakes"],
+        "vehicles_inserted": bridge_summary["inserted"],
+        "vehicles_arrived": bridge_summary["arrived"],
+        "fallback_steps": bridge_summary["fallback_steps"],
+        "rejected_commands": bridge_summary["rejected_commands"],
+        "clamped_commands": bridge_summary["clamped_commands"],
+        "truncated": bridge_summary["truncated"],
+        "sim_time_s": bridge_summary["sim_time_s"],
+        "wall_time_s": wall_time,
+        "mode": spec.mode,
+        "seed": spec.seed,
+        "demand_veh_per_h": spec.demand,
+        "penetration": spec.penetration,
+        "strategy": spec.strategy,
+        "scenario": scenario.as_dict(),
+        "strategy_parameters": spec.strategy_parameters().as_dict(),
+        "software": software_versions(),
+    })
+    return out
+
+
+def write_json(path: Path, document: dict) -> None:
+    """Write JSON atomically (NaN/inf as null), so a crash never leaves a half-written file."""
+    def clean(value):
+        if isinstance(value, float) and not math.isfinite(value):
+            return None
+        if isinstance(value, dict):
+            return {k: clean(v) for k, v in value.items()}
+        if isinstance(value, (list, tuple)):
+            return [clean(v) for v in value]
+        return value
+    tmp = path.with_suffix(".tmp")
+    tmp.write_text(json.dumps(clean(document), indent=2, sort_keys=True) + "\n")
+    tmp.replace(path)
+
+
+def run_direct_mode(spec: RunSpec) -> dict:
+    """Bridge core and agents in this process."""
+    scenario = spec.scenario()
+    spec.out.mkdir(parents=True, exist_ok=True)
+    start = time.monotonic()
+    core = BridgeCore(scenario, spec.out / "sumo")
+    collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
+
+    def observe(data: StepData) -> None:
+        collector.observe(data.step, data.ids, data.origin.tolist(), data.lane.tolist(), data.s.tolist(),
+                          data.speed.tolist())
+
+    try:
+        run_direct(core, DirectAgents(core, spec.strategy, spec.strategy_parameters()), observe)
+    finally:
+        core.close()
+    summary = {"steps": core.current.step, "sim_time_s": core.current.time, "truncated": core.truncated,
+               **vars(core.counters)}
+    collected = collector.result(MovesModel.load())
+    metrics = assemble_metrics(spec, scenario, collected, summary, core.tripinfo_file,
+                               lambda v: 1 if core.is_ramp_vehicle(v) else 0, time.monotonic() - start)
+    write_json(spec.out / "metrics.json", metrics)
+    return metrics
+
+
+def ros_parameter_file(spec: RunSpec, path: Path) -> Path:
+    """The ROS 2 parameter file of the graph: scenario.* for the bridge, strategy for the fleets."""
+    scenario = flatten(spec.scenario())
+    doc = {"/**": {"ros__parameters": {
+        **{f"scenario.{k}": v for k, v in scenario.items()},
+        "output_dir": str(spec.out / "sumo"),
+        "agent_hosts": spec.fleets if spec.penetration > 0 else 0,
+        "strategy": spec.strategy,
+        "strategy_file": str(spec.strategy_config or ""),
+        "partition_count": spec.fleets,
+    }}}
+    path.write_text(yaml.safe_dump(doc, sort_keys=True))
+    return path
+
+
+def run_ros_mode(spec: RunSpec, launch_script: Path) -> dict:
+    """The graph as separate processes through scripts/launch.sh, then metrics from its outputs."""
+    spec.out.mkdir(parents=True, exist_ok=True)
+    scenario = spec.scenario()
+    params = ros_parameter_file(spec, spec.out / "graph_params.yaml")
+    command = [str(launch_script), "--params", str(params), "--out", str(spec.out), "--fleets", str(spec.fleets)]
+    if spec.bag:
+        command += ["--bag", str(spec.bag)]
+    env = dict(os.environ)
+    if spec.domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(spec.domain_id)
+    start = time.monotonic()
+    with open(spec.out / "graph.log", "w") as log:
+        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        try:
+            code = process.wait()
+        except KeyboardInterrupt:
+            os.killpg(process.pid, signal.SIGINT)
+            process.wait(timeout=30)
+            raise
+    wall = time.monotonic() - start
+    if code != 0:
+        raise RuntimeError(f"the ROS graph exited with {code}; see {spec.out / 'graph.log'}")
+    summary = json.loads((spec.out / "sumo" / "bridge_summary.json").read_text())
+    collected = json.loads((spec.out / "recorder_metrics.json").read_text())
+    origin = {d.vehicle_id: d.origin for d in _departures(scenario)}
+    metrics = assemble_metrics(spec, scenario, collected, summary, spec.out / "sumo" / "tripinfo.xml",
+                               lambda v: origin.get(v, 0), wall)
+    write_json(spec.out / "metrics.json", metrics)
+    return metrics
+
+
+def _departures(scenario: ScenarioConfig):
+    from sumo_bridge.demand import departures
+    return departures(scenario.demand, scenario.network.geometry.mainline_lanes)

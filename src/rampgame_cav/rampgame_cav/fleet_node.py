@@ -1,0 +1,320 @@
+"""CAV agents over DDS: one ``CavAgentNode`` per CAV, hosted by a ``CavFleetNode``.
+
+The fleet node does the transport in bulk (one subscription per topic, one command batch
+per step) and hands each agent node only its own vehicle's slice: its state, its radar
+returns and the V2V messages the bridge lists as delivered to it. An agent computes step k
+only when the fleet holds all of these for step k (see docs/architecture.md), so results do
+not depend on DDS timing or on how many fleets share the CAVs. Executables: ``cav_fleet``
+(every CAV of a partition) and ``cav_agent`` (one named CAV in its own process).
+"""
+
+from __future__ import annotations
+
+import argparse
+import hashlib
+import math
+import sys
+import time
+from collections import defaultdict
+
+import rclpy
+from rampgame_msgs.msg import (CavCommands, GameDecision, GameDecisions, GameInvitations, GameResponses,
+                               RadarDetections, RunStatus, ScenarioInfo, StepInfo, VehicleStates)
+from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from rclpy.utilities import remove_ros_args
+
+from rampgame_cav.runtime import AgentRuntime, detections_from_arrays, ego_state
+from rampgame_cav.strategy import Geometry, Origin, StrategyConfig, V2VKind, V2VMessage, strategy_factory
+from sumo_bridge.protocol import (LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_DECISIONS,
+                                  TOPIC_INVITATIONS, TOPIC_RADAR, TOPIC_RESPONSES, TOPIC_RUN_STATUS, TOPIC_SCENARIO,
+                                  TOPIC_STEP, stamp)
+
+NAN = math.nan
+V2VKey = tuple[str, str, int, int]  # recipient, sender, kind, sent step
+
+
+def node_name(vehicle_id: str) -> str:
+    """A valid ROS node name for a vehicle id (``main.12`` -> ``cav_main_12``)."""
+    return "cav_" + "".join(c if c.isalnum() else "_" for c in vehicle_id)
+
+
+def partition_of(vehicle_id: str, partitions: int) -> int:
+    """Stable partition of a vehicle among ``partitions`` fleets (same in every process)."""
+    digest = hashlib.blake2b(vehicle_id.encode(), digest_size=8).digest()
+    return int.from_bytes(digest, "big") % partitions
+
+
+class CavAgentNode(Node):
+    """The agent of one CAV: a ROS node named after its vehicle, wrapping an AgentRuntime."""
+
+    def __init__(self, vehicle_id: str, runtime: AgentRuntime, **kwargs) -> None:
+        super().__init__(node_name(vehicle_id), start_parameter_services=False, enable_rosout=False, **kwargs)
+        self.vehicle_id = vehicle_id
+        self.runtime = runtime
+
+
+class StepBuffer:
+    """Step k's bulk messages as they arrive, and the V2V message store."""
+
+    def __init__(self) -> None:
+        self.step_info: dict[int, StepInfo] = {}
+        self.cav_states: dict[int, VehicleStates] = {}
+        self.radar: dict[int, RadarDetections] = {}
+        self.v2v: dict[V2VKey, V2VMessage] = {}
+        self.malformed = 0
+
+    def add_v2v(self, msg: GameInvitations | GameResponses, kind: V2VKind, wanted) -> None:
+        """Store the messages of a batch whose recipient satisfies ``wanted``; drop malformed ones."""
+        n = min(len(msg.sender), len(msg.recipient), len(msg.s), len(msg.speed), len(msg.acceleration),
+                len(msg.length), len(msg.origin), len(msg.lane), len(msg.cost_lead), len(msg.cost_follow))
+        for i in range(n):
+            if not wanted(msg.recipient[i]):
+                continue
+            try:
+                message = V2VMessage(kind, msg.sender[i], msg.recipient[i], msg.step, float(msg.s[i]),
+                                     float(msg.speed[i]), float(msg.acceleration[i]), float(msg.length[i]),
+                                     Origin(msg.origin[i]), int(msg.lane[i]), float(msg.cost_lead[i]),
+                                     float(msg.cost_follow[i]))
+            except ValueError:
+                self.malformed += 1  # a CAV cannot trust it: dropped and counted
+                continue
+            self.v2v[(message.recipient, message.sender, int(kind), msg.step)] = message
+
+    def drop_before(self, step: int) -> None:
+        for table in (self.step_info, self.cav_states, self.radar):
+            for k in [k for k in table if k < step]:
+                del table[k]
+        for key in [key for key in self.v2v if key[3] < step - 1000]:
+            del self.v2v[key]
+
+
+class CavFleetNode(Node):
+    """Hosts the agent nodes of every CAV of its partition and does their DDS I/O in bulk."""
+
+    def __init__(self, executor, name: str = "cav_fleet", **kwargs) -> None:
+        super().__init__(name, **kwargs)
+        self.declare_parameter("strategy", "game_theory")
+        self.declare_parameter("strategy_file", "")
+        self.declare_parameter("partition_index", 0)
+        self.declare_parameter("partition_count", 1)
+        self.declare_parameter("vehicle_id", "")
+        self.declare_parameter("bridge_timeout", 30.0)
+        self._executor = executor
+        strategy_file = self.get_parameter("strategy_file").value
+        self.strategy_config = StrategyConfig.from_yaml(strategy_file) if strategy_file else StrategyConfig()
+        self._factory = strategy_factory(self.get_parameter("strategy").value)
+        self._index = self.get_parameter("partition_index").value
+        self._count = self.get_parameter("partition_count").value
+        if not 0 <= self._index < self._count:
+            raise ValueError(f"partition_index must lie in [0, partition_count), got {self._index} of {self._count}")
+        self._only = self.get_parameter("vehicle_id").value
+        self._bridge_timeout = self.get_parameter("bridge_timeout").value
+        self.geometry: Geometry | None = None
+        self.agents: dict[str, CavAgentNode] = {}
+        self.buffer = StepBuffer()
+        self.next_step = 0
+        self.done = False
+        self.exit_reason = ""
+        self.first_step: int | None = None
+        self._last_step_wall = time.monotonic()
+        self._pub_commands = self.create_publisher(CavCommands, TOPIC_COMMANDS, STEP_QOS)
+        self._pub_invitations = self.create_publisher(GameInvitations, TOPIC_INVITATIONS, STEP_QOS)
+        self._pub_responses = self.create_publisher(GameResponses, TOPIC_RESPONSES, STEP_QOS)
+        self._pub_decisions = self.create_publisher(GameDecisions, TOPIC_DECISIONS, STEP_QOS)
+        self.create_subscription(ScenarioInfo, TOPIC_SCENARIO, self._on_scenario, LATCHED_QOS)
+        self.create_subscription(StepInfo, TOPIC_STEP, self._on_step_info, STEP_QOS)
+        self.create_subscription(VehicleStates, TOPIC_CAV_STATES, self._on_cav_states, STEP_QOS)
+        self.create_subscription(RadarDetections, TOPIC_RADAR, self._on_radar, STEP_QOS)
+        self.create_subscription(GameInvitations, TOPIC_INVITATIONS,
+                                 lambda m: self._on_v2v(m, V2VKind.INVITATION), STEP_QOS)
+        self.create_subscription(GameResponses, TOPIC_RESPONSES, lambda m: self._on_v2v(m, V2VKind.RESPONSE),
+                                 STEP_QOS)
+        self.create_subscription(RunStatus, TOPIC_RUN_STATUS, self._on_status, STEP_QOS)
+        self.create_timer(0.5, self._watch_bridge)
+
+    def hosts(self, vehicle_id: str) -> bool:
+        """Whether this fleet hosts the CAV."""
+        if self._only:
+            return vehicle_id == self._only
+        return partition_of(vehicle_id, self._count) == self._index
+
+    # -- inputs -------------------------------------------------------------------------
+    def _on_scenario(self, msg: ScenarioInfo) -> None:
+        self.geometry = Geometry(msg.merge_zone_length, int(msg.mainline_lanes), msg.step_length)
+        self._try_compute()
+
+    def _on_step_info(self, msg: StepInfo) -> None:
+        self._last_step_wall = time.monotonic()
+        if self.first_step is None:
+            # steps arrive in order from the one bridge; a fleet that joins late starts here
+            self.first_step = self.next_step = msg.step
+        self.buffer.step_info[msg.step] = msg
+        self._try_compute()
+
+    def _on_cav_states(self, msg: VehicleStates) -> None:
+        self.buffer.cav_states[msg.step] = msg
+        self._try_compute()
+
+    def _on_radar(self, msg: RadarDetections) -> None:
+        self.buffer.radar[msg.step] = msg
+        self._try_compute()
+
+    def _on_v2v(self, msg, kind: V2VKind) -> None:
+        self.buffer.add_v2v(msg, kind, self.hosts)
+        self._try_compute()
+
+    def _on_status(self, msg: RunStatus) -> None:
+        if msg.finished:
+            self.done = True
+            self.exit_reason = f"run finished at step {msg.step}"
+
+    def _watch_bridge(self) -> None:
+        if self.first_step is not None and not self.done and time.monotonic() - self._last_step_wall > self._bridge_timeout:
+            self.done = True
+            self.exit_reason = (f"no step from the bridge for {self._bridge_timeout:.0f} s after step "
+                                f"{self.next_step}: the bridge is gone")
+
+    # -- computing a step ---------------------------------------------------------------
+    def _try_compute(self) -> None:
+        while not self.done and self._compute(self.next_step):
+            self.next_step += 1
+
+    def _compute(self, k: int) -> bool:
+        """Compute step k for every hosted CAV if everything due at k is here; else False."""
+        buffer = self.buffer
+        info = buffer.step_info.get(k)
+        if info is None or self.geometry is None:
+            return False
+        ours = [v for v in info.active_cavs if self.hosts(v)]
+        for vehicle_id in info.left:
+            agent = self.agents.pop(vehicle_id, None)
+            if agent is not None:
+                self._executor.remove_node(agent)
+                agent.destroy_node()
+        if ours:
+            states, radar = buffer.cav_states.get(k), buffer.radar.get(k)
+            if states is None or radar is None:
+                return False
+            due = [(info.v2v_recipient[i], info.v2v_sender[i], int(info.v2v_kind[i]), int(info.v2v_sent_step[i]))
+                   for i in range(len(info.v2v_recipient)) if self.hosts(info.v2v_recipient[i])]
+            # a message sent before this fleet joined will never come: it counts as lost
+            due = [key for key in due if key in buffer.v2v or key[3] >= self.first_step]
+            if any(key not in buffer.v2v for key in due):
+                return False
+            self._run_agents(k, ours, states, radar, due)
+        buffer.drop_before(k)
+        return True
+
+    def _run_agents(self, k: int, ours: list[str], states: VehicleStates, radar: RadarDetections,
+                    due: list[V2VKey]) -> None:
+        inbox: dict[str, list[V2VMessage]] = defaultdict(list)
+        for key in due:
+            inbox[key[0]].append(self.buffer.v2v.pop(key))
+        row = {vid: i for i, vid in enumerate(states.id)}
+        block = {vid: i for i, vid in enumerate(radar.cav_id)}
+        commands = CavCommands(step=k)
+        invitations, responses = GameInvitations(step=k), GameResponses(step=k)
+        decisions = GameDecisions(step=k)
+        commands.header.stamp = invitations.header.stamp = responses.header.stamp = decisions.header.stamp = \
+            self._stamp(k)
+        for vehicle_id in ours:
+            agent = self.agents.get(vehicle_id) or self._create_agent(vehicle_id)
+            i, c = row[vehicle_id], block[vehicle_id]
+            ego = ego_state(vehicle_id, states.origin[i], states.lane[i], states.s[i], states.speed[i],
+                            states.acceleration[i], states.length[i])
+            detections = detections_from_arrays(radar.track_id, radar.lane, radar.distance, radar.range_rate,
+                                                radar.length, radar.first[c], radar.count[c])
+            result = agent.runtime.step(k, ego, detections, tuple(inbox.get(vehicle_id, ())))
+            d = result.decision
+            commands.vehicle_id.append(vehicle_id)
+            commands.acceleration.append(d.acceleration)
+            commands.target_lane.append(CavCommands.NO_LANE_CHANGE if d.target_lane is None else d.target_lane)
+            commands.role.append(int(d.role))
+            for m in result.sent:
+                _append_v2v(invitations if m.kind == V2VKind.INVITATION else responses, m)
+                commands.v2v_sender.append(m.sender)
+                commands.v2v_recipient.append(m.recipient)
+                commands.v2v_kind.append(int(m.kind))
+            for g in d.games:
+                decisions.decisions.append(GameDecision(
+                    ego=vehicle_id, competitor=g.competitor, game_type=int(g.game_type), role=int(g.role),
+                    ego_cost_lead=g.ego_cost_lead, ego_cost_follow=g.ego_cost_follow,
+                    competitor_cost_lead=g.competitor_cost_lead, competitor_cost_follow=g.competitor_cost_follow,
+                    acceleration_lead=g.acceleration_lead, acceleration_follow=g.acceleration_follow))
+        if invitations.sender:
+            self._pub_invitations.publish(invitations)
+        if responses.sender:
+            self._pub_responses.publish(responses)
+        if decisions.decisions:
+            self._pub_decisions.publish(decisions)
+        self._pub_commands.publish(commands)
+
+    def _stamp(self, k: int):
+        return stamp(k * self.geometry.step_length)
+
+    def _create_agent(self, vehicle_id: str) -> CavAgentNode:
+        strategy = self._factory(self.strategy_config)
+        agent = CavAgentNode(vehicle_id, AgentRuntime(vehicle_id, strategy, self.geometry), context=self.context)
+        self.agents[vehicle_id] = agent
+        self._executor.add_node(agent)
+        return agent
+
+    def destroy_node(self) -> None:
+        """Destroy the hosted agent nodes with the fleet."""
+        for agent in self.agents.values():
+            self._executor.remove_node(agent)
+            agent.destroy_node()
+        self.agents.clear()
+        super().destroy_node()
+
+
+def _append_v2v(batch: GameInvitations | GameResponses, m: V2VMessage) -> None:
+    batch.sender.append(m.sender)
+    batch.recipient.append(m.recipient)
+    if isinstance(batch, GameResponses):
+        batch.invitation_step.append(max(0, m.sent_step - 1))
+    batch.s.append(m.s)
+    batch.speed.append(m.speed)
+    batch.acceleration.append(m.acceleration)
+    batch.length.append(m.length)
+    batch.origin.append(int(m.origin))
+    batch.lane.append(int(m.lane))
+    batch.cost_lead.append(m.cost_lead)
+    batch.cost_follow.append(m.cost_follow)
+
+
+def _main(argv: list[str] | None, prog: str, description: str) -> None:
+    argv = sys.argv if argv is None else argv
+    argparse.ArgumentParser(prog=prog, description=description).parse_args(remove_ros_args(argv)[1:])
+    rclpy.init(args=argv)
+    executor = EventsExecutor()
+    try:
+        fleet = CavFleetNode(executor, name=prog)
+    except ValueError as error:
+        print(f"{prog}: {error}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    executor.add_node(fleet)
+    try:
+        while rclpy.ok() and not fleet.done:
+            executor.spin_once(timeout_sec=0.1)
+        if fleet.exit_reason:
+            fleet.get_logger().info(f"exiting: {fleet.exit_reason}")
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        fleet.destroy_node()
+        rclpy.try_shutdown()
+
+
+def fleet_main(args: list[str] | None = None) -> None:
+    """Entry point of ``cav_fleet``: the agents of every CAV of one partition."""
+    _main(args, "cav_fleet", "Host the CAV agent nodes of one partition (parameters partition_index, "
+          "partition_count, strategy, strategy_file, bridge_timeout) and play the merging game over DDS.")
+
+
+def agent_main(args: list[str] | None = None) -> None:
+    """Entry point of ``cav_agent``: the agent of one named CAV in its own process."""
+    _main(args, "cav_agent", "Run the agent of the CAV named by the vehicle_id parameter, in its own process.")
