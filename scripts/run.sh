@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# The main job. Bootstraps the environment (idempotent), then runs the experiment.
-# Extra arguments are passed to the `rampgame` command.
+# The main job: the paper's experiment (3 demands x 4 CAV penetrations, 30 simulated minutes
+# each, seed 1) through the ROS 2 graph, into results/ (results.csv, report.md, plots).
+# Bootstraps the environment first (idempotent). Extra arguments go to `rampgame sweep`
+# (e.g. --seeds 1,2,3 --jobs 2 --mode direct); finished runs are skipped unless --force.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$repo/scripts/bootstrap.sh"
 # shellcheck source=scripts/env.sh
 source "$repo/scripts/env.sh"
 cd "$repo"
-rampgame_exec rampgame_bringup rampgame smoke --out results/smoke "$@"
+rampgame_exec rampgame_bringup rampgame sweep --mode ros --out results "$@"

@@ -47,6 +47,62 @@ def _run(args: argparse.Namespace) -> int:
     return 0
 
 
+def _floats(text: str) -> tuple[float, ...]:
+    try:
+        return tuple(float(v) for v in text.split(",") if v)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"expected comma-separated numbers, got {text!r}") from error
+
+
+def _ints(text: str) -> tuple[int, ...]:
+    try:
+        return tuple(int(v) for v in text.split(",") if v)
+    except ValueError as error:
+        raise argparse.ArgumentTypeError(f"expected comma-separated integers, got {text!r}") from error
+
+
+def _sweep(args: argparse.Namespace) -> int:
+    from rampgame_bringup.report import write_report
+    from rampgame_bringup.sweep import SweepSpec, run_sweep
+
+    for demand in args.demands:
+        RunSpec(demand=demand, penetration=0.0, seed=1, out=args.out, duration=args.duration).scenario()
+    for penetration in args.penetrations:
+        RunSpec(demand=1400.0, penetration=penetration, seed=1, out=args.out).scenario()
+    if args.jobs < 1:
+        raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
+    extra = []
+    if args.config:
+        extra += ["--config", str(args.config)]
+    if args.strategy_config:
+        extra += ["--strategy-config", str(args.strategy_config)]
+    extra += ["--strategy", args.strategy, "--fleets", str(args.fleets)]
+    spec = SweepSpec(args.demands, args.penetrations, args.seeds, args.out, args.jobs, args.mode, args.duration,
+                     args.force, tuple(extra))
+    rows = run_sweep(spec)
+    report = write_report(args.out)
+    print(report.read_text())
+    return 0 if all(r["status"] == "ok" for r in rows) else 1
+
+
+def _report(args: argparse.Namespace) -> int:
+    from rampgame_bringup.report import write_report
+
+    if not (args.dir / "results.csv").is_file():
+        raise ValueError(f"{args.dir} has no results.csv")
+    print(write_report(args.dir).read_text())
+    return 0
+
+
+def _analyze(args: argparse.Namespace) -> int:
+    import json
+
+    from rampgame_bringup.analysis import metrics_from_bag
+
+    print(json.dumps(metrics_from_bag(args.bag), indent=2, sort_keys=True))
+    return 0
+
+
 def _smoke(args: argparse.Namespace) -> int:
     from rampgame_bringup.smoke import run_smoke
 
@@ -69,6 +125,24 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--out", type=Path, required=True)
     _add_run_arguments(run)
     run.set_defaults(handler=_run)
+
+    sweep = sub.add_parser("sweep", help="the paper's grid into DIR/results.csv, report.md and plots")
+    sweep.add_argument("--demands", type=_floats, default=(1400.0, 2400.0, 3400.0))
+    sweep.add_argument("--penetrations", type=_floats, default=(0.0, 0.3, 0.7, 1.0))
+    sweep.add_argument("--seeds", type=_ints, default=(1,))
+    sweep.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel runs (default: cores)")
+    sweep.add_argument("--force", action="store_true", help="re-run finished runs")
+    sweep.add_argument("--out", type=Path, required=True)
+    _add_run_arguments(sweep)
+    sweep.set_defaults(handler=_sweep)
+
+    report = sub.add_parser("report", help="rebuild report.md and plots from DIR/results.csv")
+    report.add_argument("dir", type=Path)
+    report.set_defaults(handler=_report)
+
+    analyze = sub.add_parser("analyze", help="per-class metrics recomputed from a recorded bag alone")
+    analyze.add_argument("bag", type=Path)
+    analyze.set_defaults(handler=_analyze)
 
     smoke = sub.add_parser("smoke", help="a short all-legacy SUMO scenario (checks the stack)")
     smoke.add_argument("--flow", type=float, default=1400.0, help="demand, veh/h (default 1400)")

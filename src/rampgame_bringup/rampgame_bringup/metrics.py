@@ -42,7 +42,8 @@ class MetricsCollector:
         self._per_second = max(1, round(1.0 / step_length))
         self._totals = {name: _ClassTotals() for name in CLASSES.values()}
         self.origin: dict[str, int] = {}
-        self.traces: dict[str, list[float]] = {}
+        self.traces: dict[str, list[float]] = {}            # 1 Hz speeds
+        self.positions: dict[str, list[tuple[float, float, int]]] = {}  # 1 Hz (t, s, lane)
         self.stops: dict[str, int] = {}
         self._stopped: set[str] = set()
         self._last_lane: dict[str, int] = {}
@@ -64,6 +65,7 @@ class MetricsCollector:
             per_class[o].append(v)
             if sample:
                 self.traces.setdefault(vid, []).append(v)
+                self.positions.setdefault(vid, []).append((step * dt, float(s[i]), int(lane[i])))
             if v < STOP_SPEED:
                 if vid not in self._stopped:
                     self._stopped.add(vid)
@@ -95,6 +97,16 @@ class MetricsCollector:
             ttc = gap[mask] / closing[mask]
             self.min_ttc = min(self.min_ttc, float(ttc.min()))
             self.low_ttc_steps += int((ttc < TTC_LOW).sum())
+
+    def write_trajectories(self, path: Path) -> None:
+        """The 1 Hz trajectories (time, s, lane, speed) of every vehicle, for time-space diagrams."""
+        ids = sorted(self.positions)
+        rows = [(k, t, s_, ln, v) for k, vid in enumerate(ids)
+                for (t, s_, ln), v in zip(self.positions[vid], self.traces[vid])]
+        data = np.array(rows, dtype=float).reshape(-1, 5)
+        np.savez_compressed(path, ids=np.array(ids), origin=np.array([self.origin[v] for v in ids]),
+                            vehicle=data[:, 0].astype(np.int32), time=data[:, 1], s=data[:, 2],
+                            lane=data[:, 3].astype(np.int8), speed=data[:, 4])
 
     def result(self, moves: MovesModel) -> dict[str, dict[str, float]]:
         """Per-class speed, fuel, travel time and stops (the metrics.json class sections)."""

@@ -93,7 +93,10 @@ class RecorderNode(Node):
         if self.done:
             return
         self.done = True
-        result = self.pairer.collector.result(MovesModel.load()) if self.pairer.collector else {}
+        collector = self.pairer.collector
+        result = collector.result(MovesModel.load()) if collector else {}
+        if collector:
+            collector.write_trajectories(self.output_dir / "trajectories.npz")
         (self.output_dir / "recorder_metrics.json").write_text(json.dumps(result) + "\n")
         self.close_bag()
 

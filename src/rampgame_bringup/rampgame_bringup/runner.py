@@ -135,6 +135,7 @@ def run_direct_mode(spec: RunSpec) -> dict:
     summary = {"steps": core.current.step, "sim_time_s": core.current.time, "truncated": core.truncated,
                **vars(core.counters)}
     collected = collector.result(MovesModel.load())
+    collector.write_trajectories(spec.out / "trajectories.npz")
     metrics = assemble_metrics(spec, scenario, collected, summary, core.tripinfo_file,
                                lambda v: 1 if core.is_ramp_vehicle(v) else 0, time.monotonic() - start)
     write_json(spec.out / "metrics.json", metrics)

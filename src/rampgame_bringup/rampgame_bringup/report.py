@@ -1,0 +1,207 @@
+"""report.md and the plots from results.csv: Tables 4-5 beside the paper's, safety, figures."""
+
+from __future__ import annotations
+
+import math
+import statistics
+from collections import defaultdict
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from rampgame_bringup.sweep import read_csv  # noqa: E402
+
+LEVELS = {3400.0: "Congested", 2400.0: "Moderate", 1400.0: "Light"}
+PENETRATIONS = (0.0, 0.3, 0.7, 1.0)
+# the paper's Tables 4 and 5: (demand, class) -> values at 0, 30, 70, 100 % CAVs
+PAPER_SPEED = {
+    (3400.0, "ramp"): (9.07, 13.61, 17.47, 19.01), (2400.0, "ramp"): (14.88, 16.55, 18.15, 19.07),
+    (1400.0, "ramp"): (17.84, 18.52, 19.07, 19.11), (3400.0, "mainline"): (14.32, 17.28, 18.65, 18.90),
+    (2400.0, "mainline"): (18.26, 18.48, 18.94, 19.14), (1400.0, "mainline"): (18.94, 18.98, 19.07, 19.24),
+}
+PAPER_FUEL = {
+    (3400.0, "ramp"): (167.5, 122.88, 91.13, 77.24), (2400.0, "ramp"): (119.71, 105.12, 86.67, 75.38),
+    (1400.0, "ramp"): (93.59, 86.89, 77.97, 75.14), (3400.0, "mainline"): (121.64, 95.83, 81.29, 76.70),
+    (2400.0, "mainline"): (85.22, 82.20, 76.65, 73.12), (1400.0, "mainline"): (74.89, 74.43, 74.52, 72.9),
+}
+T_975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262, 10: 2.228}
+
+
+def cell_values(rows: list[dict], column: str) -> dict[tuple[float, float], list[float]]:
+    """(demand, penetration) -> values of ``column`` over seeds (successful runs only)."""
+    values: dict[tuple[float, float], list[float]] = defaultdict(list)
+    for r in rows:
+        if r["status"] == "ok" and isinstance(r[column], float) and math.isfinite(r[column]):
+            values[(r["demand"], r["penetration"])].append(r[column])
+    return values
+
+
+def mean_ci(values: list[float]) -> tuple[float, float]:
+    """Mean and half width of its 95 % confidence interval (Student t; 0 for one value)."""
+    if not values:
+        return math.nan, math.nan
+    mean = statistics.fmean(values)
+    if len(values) < 2:
+        return mean, 0.0
+    t = T_975.get(len(values) - 1, 1.96)
+    return mean, t * statistics.stdev(values) / math.sqrt(len(values))
+
+
+def _fmt(mean: float, ci: float, digits: int = 2) -> str:
+    if math.isnan(mean):
+        return "n/a"
+    return f"{mean:.{digits}f}" + (f" ± {ci:.{digits}f}" if ci else "")
+
+
+def _table(rows: list[dict], quantity: str, paper: dict, unit: str, better: str, demands: list[float]) -> list[str]:
+    """One of Tables 4/5: ours (paper) per cell, and improvement/reduction vs our 0 % baseline."""
+    title = "Speed" if quantity == "avg_speed_mps" else "Fuel"
+    change = "Improvement (%)" if better == "higher" else "Reduction (%)"
+    lines = []
+    for cls in ("ramp", "mainline"):
+        values = cell_values(rows, f"{cls}_{quantity}")
+        lines += [f"| {cls.capitalize()} | | Baseline | 30% | 70% | 100% |", "|---|---|---|---|---|---|"]
+        for demand in demands:
+            p_values = paper.get((demand, cls))
+            ours = [mean_ci(values.get((demand, pen), [])) for pen in PENETRATIONS]
+            base = ours[0][0]
+            cells = []
+            for k, (m, ci) in enumerate(ours):
+                paper_txt = f" ({p_values[k]:g})" if p_values else ""
+                cells.append(_fmt(m, ci) + paper_txt)
+            changes = []
+            for k, (m, _) in enumerate(ours):
+                ours_change = (m - base) / base * 100 if better == "higher" else (base - m) / base * 100
+                if p_values:
+                    pb = p_values[0]
+                    paper_change = (p_values[k] - pb) / pb * 100 if better == "higher" else (pb - p_values[k]) / pb * 100
+                    changes.append(f"{ours_change:.1f} ({paper_change:.1f})" if math.isfinite(ours_change) else "n/a")
+                else:
+                    changes.append(f"{ours_change:.1f}" if math.isfinite(ours_change) else "n/a")
+            level = LEVELS.get(demand, f"{demand:g} veh/h")
+            lines.append(f"| {level} | {title} ({unit}) | " + " | ".join(cells) + " |")
+            lines.append(f"| | {change} | " + " | ".join(changes) + " |")
+        lines.append("")
+    return lines
+
+
+def write_report(out: Path) -> Path:
+    """report.md and the PNG figures of a sweep folder."""
+    rows = read_csv(out / "results.csv")
+    demands = sorted({r["demand"] for r in rows}, reverse=True)
+    seeds = sorted({int(r["seed"]) for r in rows})
+    failed = [r for r in rows if r["status"] != "ok"]
+    wall_file = out / "sweep_wall_time_s.txt"
+    lines = ["# rampgame: the paper's experiment", "",
+             f"Runs: {len(rows)} ({len(failed)} failed); seeds {seeds}; mode "
+             f"{sorted({r['mode'] for r in rows if r['status'] == 'ok'})}.",
+             f"Sweep wall time: {wall_file.read_text().strip()} s." if wall_file.exists() else "", "",
+             "Each cell: ours (the paper's value in brackets); with several seeds, mean ± 95 % CI. "
+             "Changes are against our own 0 % baseline (the paper's against its own).", "",
+             "## Table 4: average speed (VMT / VHT)", ""]
+    lines += _table(rows, "avg_speed_mps", PAPER_SPEED, "m/s", "higher", demands)
+    lines += ["## Table 5: fuel, MOVES operating-mode method", ""]
+    lines += _table(rows, "fuel_g_per_mile", PAPER_FUEL, "g/mile", "lower", demands)
+    lines += ["## Fuel, SUMO HBEFA4 (PC_petrol_Euro-4), for comparison", ""]
+    lines += _table(rows, "fuel_g_per_mile_hbefa", {}, "g/mile", "lower", demands)
+    lines += ["## Safety and health of the runs", "",
+              "| demand | CAVs | seed | collisions (CAV) | teleports | emergency brakes | min TTC s | "
+              "merged (in zone) | fallback steps | rejected | sim s | wall s |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in rows:
+        if r["status"] != "ok":
+            lines.append(f"| {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | {r['status']}: "
+                         f"see {r['run_dir']}/run.log | | | | | | | | |")
+            continue
+        lines.append(f"| {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | {int(r['collisions'])} "
+                     f"({int(r['cav_collisions'])}) | {int(r['teleports'])} | {int(r['emergency_brakes'])} | "
+                     f"{r['min_ttc_s']:.2f} | {int(r['merged'])} ({int(r['merged_within_zone'])}) | "
+                     f"{int(r['fallback_steps'])} | {int(r['rejected_commands'])} | {r['sim_time_s']:.0f} | "
+                     f"{r['wall_time_s']:.0f} |")
+    lines += ["", "## Figures", "", "![speed](fig4_speed.png)", "", "![fuel](fig5_fuel.png)", "",
+              "![lines](vs_penetration.png)", "", "![time-space](time_space.png)", ""]
+    _bars(rows, demands, "avg_speed_mps", PAPER_SPEED, "average speed (m/s)", out / "fig4_speed.png")
+    _bars(rows, demands, "fuel_g_per_mile", PAPER_FUEL, "fuel (g/mile, MOVES)", out / "fig5_fuel.png")
+    _lines(rows, demands, out / "vs_penetration.png")
+    _time_space(rows, demands, out / "time_space.png")
+    report = out / "report.md"
+    report.write_text("\n".join(lines) + "\n")
+    return report
+
+
+def _bars(rows, demands, quantity, paper, label, path: Path) -> None:
+    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True)
+    width = 0.2
+    for ax, cls in zip(axes, ("ramp", "mainline")):
+        values = cell_values(rows, f"{cls}_{quantity}")
+        x = np.arange(len(demands))
+        for k, pen in enumerate(PENETRATIONS):
+            ours = [mean_ci(values.get((d, pen), []))[0] for d in demands]
+            theirs = [paper.get((d, cls), (math.nan,) * 4)[k] for d in demands]
+            ax.bar(x + (k - 1.5) * width, ours, width * 0.9, label=f"ours {pen:.0%}", color=f"C{k}")
+            ax.bar(x + (k - 1.5) * width, theirs, width * 0.9, fill=False, edgecolor="k", hatch="//",
+                   label="paper" if k == 0 else None)
+        ax.set_xticks(x, [LEVELS.get(d, f"{d:g}") + f"\n{d:g} veh/h" for d in demands])
+        ax.set_title(f"{cls} vehicles")
+        ax.set_ylabel(label)
+        ax.grid(axis="y", alpha=0.3)
+    axes[0].legend(fontsize=8, ncol=2)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _lines(rows, demands, path: Path) -> None:
+    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
+    for col, cls in enumerate(("ramp", "mainline")):
+        for row_i, (quantity, paper, label) in enumerate((("avg_speed_mps", PAPER_SPEED, "speed (m/s)"),
+                                                          ("fuel_g_per_mile", PAPER_FUEL, "fuel (g/mile)"))):
+            ax = axes[row_i][col]
+            values = cell_values(rows, f"{cls}_{quantity}")
+            for k, d in enumerate(demands):
+                ax.plot([p * 100 for p in PENETRATIONS], [mean_ci(values.get((d, p), []))[0] for p in PENETRATIONS],
+                        "-o", color=f"C{k}", label=f"ours {d:g} veh/h")
+                if (d, cls) in paper:
+                    ax.plot([p * 100 for p in PENETRATIONS], paper[(d, cls)], "--", color=f"C{k}", alpha=0.6,
+                            label=f"paper {d:g}")
+            ax.set_title(f"{cls}: {label}")
+            ax.set_xlabel("CAV penetration (%)")
+            ax.grid(alpha=0.3)
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def _time_space(rows, demands, path: Path) -> None:
+    first_seed = min(int(r["seed"]) for r in rows)
+    fig, axes = plt.subplots(len(demands), len(PENETRATIONS), figsize=(14, 3 * len(demands)), squeeze=False,
+                             sharex=True, sharey=True)
+    for i, d in enumerate(demands):
+        for j, pen in enumerate(PENETRATIONS):
+            ax = axes[i][j]
+            ax.set_title(f"{d:g} veh/h, {pen:.0%} CAVs", fontsize=9)
+            run = next((r for r in rows if r["demand"] == d and r["penetration"] == pen
+                        and int(r["seed"]) == first_seed and r["status"] == "ok"), None)
+            traj = Path(run["run_dir"]) / "trajectories.npz" if run else None
+            if traj is None or not traj.exists():
+                continue
+            data = np.load(traj)
+            near = (data["s"] > -250) & (data["s"] < 200) & (data["time"] < 900)
+            ax.scatter(data["time"][near], data["s"][near], c=data["speed"][near], s=0.3, cmap="RdYlGn",
+                       vmin=0, vmax=20, rasterized=True)
+            ax.axhline(0, color="k", linewidth=0.5)
+            ax.axhline(89, color="k", linewidth=0.5, linestyle=":")
+    for ax in axes[-1]:
+        ax.set_xlabel("time (s)")
+    for row in axes:
+        row[0].set_ylabel("s (m)")
+    fig.suptitle("time-space diagrams of the merge area (first 900 s; colour: speed 0-20 m/s; "
+                 "merge point and end of zone marked)")
+    fig.tight_layout()
+    fig.savefig(path, dpi=100)
+    plt.close(fig)

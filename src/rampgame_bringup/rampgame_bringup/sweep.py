@@ -1,0 +1,140 @@
+"""The paper's grid: every (demand, penetration, seed) as its own ``rampgame run`` process.
+
+Runs go in parallel (``jobs``), each ROS run on a DDS domain of its own; a run that fails is
+reported with its log and the sweep goes on; a run whose metrics.json exists is skipped
+unless ``force``. Results land in ``out/results.csv``, one row per run.
+"""
+
+from __future__ import annotations
+
+import csv
+import itertools
+import json
+import os
+import subprocess
+import sys
+import time
+from concurrent.futures import ThreadPoolExecutor, as_completed
+from dataclasses import dataclass
+from pathlib import Path
+
+CSV_COLUMNS = [
+    "demand", "penetration", "seed", "status", "ramp_avg_speed_mps", "mainline_avg_speed_mps",
+    "ramp_fuel_g_per_mile", "mainline_fuel_g_per_mile", "ramp_fuel_g_per_mile_hbefa",
+    "mainline_fuel_g_per_mile_hbefa", "ramp_travel_time_s", "mainline_travel_time_s",
+    "ramp_tripinfo_avg_speed_mps", "mainline_tripinfo_avg_speed_mps", "ramp_stops_per_vehicle",
+    "mainline_stops_per_vehicle", "merged", "merged_within_zone", "min_ttc_s", "collisions", "cav_collisions",
+    "teleports", "emergency_brakes", "vehicles_inserted", "vehicles_arrived", "fallback_steps",
+    "rejected_commands", "sim_time_s", "wall_time_s", "mode", "run_dir",
+]
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A grid of runs."""
+
+    demands: tuple[float, ...]
+    penetrations: tuple[float, ...]
+    seeds: tuple[int, ...]
+    out: Path
+    jobs: int
+    mode: str = "ros"
+    duration: float = 1800.0
+    force: bool = False
+    extra_args: tuple[str, ...] = ()
+
+    def cells(self) -> list[tuple[float, float, int]]:
+        """Every run of the grid, slowest (congested, many CAVs) first for a better ETA."""
+        grid = itertools.product(self.demands, self.penetrations, self.seeds)
+        return sorted(grid, key=lambda c: (-c[0], -c[1], c[2]))
+
+
+def run_dir(out: Path, demand: float, penetration: float, seed: int) -> Path:
+    """Folder of one run."""
+    return out / "runs" / f"d{demand:g}_p{penetration:g}_s{seed}"
+
+
+def row_of(metrics: dict, demand: float, penetration: float, seed: int, folder: Path) -> dict:
+    """One results.csv row from a metrics.json document."""
+    r, m = metrics["ramp"], metrics["mainline"]
+    return {
+        "demand": demand, "penetration": penetration, "seed": seed, "status": "ok",
+        "ramp_avg_speed_mps": r["avg_speed_mps"], "mainline_avg_speed_mps": m["avg_speed_mps"],
+        "ramp_fuel_g_per_mile": r["fuel_g_per_mile"], "mainline_fuel_g_per_mile": m["fuel_g_per_mile"],
+        "ramp_fuel_g_per_mile_hbefa": r["fuel_g_per_mile_hbefa"],
+        "mainline_fuel_g_per_mile_hbefa": m["fuel_g_per_mile_hbefa"],
+        "ramp_travel_time_s": r["travel_time_s"], "mainline_travel_time_s": m["travel_time_s"],
+        "ramp_tripinfo_avg_speed_mps": r["tripinfo_avg_speed_mps"],
+        "mainline_tripinfo_avg_speed_mps": m["tripinfo_avg_speed_mps"],
+        "ramp_stops_per_vehicle": r["stops_per_vehicle"], "mainline_stops_per_vehicle": m["stops_per_vehicle"],
+        "merged": metrics["merge"]["merged"], "merged_within_zone": metrics["merge"]["within_zone"],
+        "min_ttc_s": metrics["safety"]["min_ttc_s"], "collisions": metrics["collisions"],
+        "cav_collisions": metrics["cav_collisions"], "teleports": metrics["teleports"],
+        "emergency_brakes": metrics["emergency_brakes"], "vehicles_inserted": metrics["vehicles_inserted"],
+        "vehicles_arrived": metrics["vehicles_arrived"], "fallback_steps": metrics["fallback_steps"],
+        "rejected_commands": metrics["rejected_commands"], "sim_time_s": metrics["sim_time_s"],
+        "wall_time_s": metrics["wall_time_s"], "mode": metrics["mode"], "run_dir": str(folder),
+    }
+
+
+def _one(spec: SweepSpec, cell: tuple[float, float, int], domain: int) -> dict:
+    demand, penetration, seed = cell
+    folder = run_dir(spec.out, demand, penetration, seed)
+    metrics_file = folder / "metrics.json"
+    if not (metrics_file.exists() and not spec.force):
+        folder.mkdir(parents=True, exist_ok=True)
+        command = [sys.executable, "-m", "rampgame_bringup.cli", "run",
+                   "--demand", f"{demand:g}", "--penetration", f"{penetration:g}", "--seed", str(seed),
+                   "--duration", f"{spec.duration:g}", "--mode", spec.mode, "--out", str(folder), *spec.extra_args]
+        env = {**os.environ, "ROS_DOMAIN_ID": str(domain)}
+        with open(folder / "run.log", "w") as log:
+            code = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, env=env, check=False).returncode
+        if code != 0 or not metrics_file.exists():
+            return {"demand": demand, "penetration": penetration, "seed": seed, "status": f"failed ({code})",
+                    "run_dir": str(folder)}
+    return row_of(json.loads(metrics_file.read_text()), demand, penetration, seed, folder)
+
+
+def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
+    """Run the grid and write results.csv; returns the rows (failed runs included)."""
+    cells = spec.cells()
+    spec.out.mkdir(parents=True, exist_ok=True)
+    rows, start = [], time.monotonic()
+    with ThreadPoolExecutor(max_workers=spec.jobs) as pool:
+        futures = {pool.submit(_one, spec, cell, 20 + i % 200): cell for i, cell in enumerate(cells)}
+        for done, future in enumerate(as_completed(futures), start=1):
+            row = future.result()
+            rows.append(row)
+            elapsed = time.monotonic() - start
+            eta = elapsed / done * (len(cells) - done)
+            bar = "#" * round(30 * done / len(cells))
+            status = row["status"] if row["status"] != "ok" else f"ramp {row['ramp_avg_speed_mps']:.2f} m/s"
+            print(f"[{bar:<30}] {done}/{len(cells)} d={row['demand']:g} p={row['penetration']:g} "
+                  f"s={row['seed']}: {status}; elapsed {elapsed:.0f} s, ETA {eta:.0f} s", file=progress, flush=True)
+            if row["status"] != "ok":
+                print(f"  run failed, log: {row['run_dir']}/run.log", file=progress, flush=True)
+    rows.sort(key=lambda r: (r["demand"], r["penetration"], r["seed"]))
+    write_csv(spec.out / "results.csv", rows)
+    (spec.out / "sweep_wall_time_s.txt").write_text(f"{time.monotonic() - start:.1f}\n")
+    return rows
+
+
+def write_csv(path: Path, rows: list[dict]) -> None:
+    """results.csv, one row per run."""
+    tmp = path.with_suffix(".tmp")
+    with open(tmp, "w", newline="") as f:
+        writer = csv.DictWriter(f, fieldnames=CSV_COLUMNS, extrasaction="ignore")
+        writer.writeheader()
+        writer.writerows(rows)
+    tmp.replace(path)
+
+
+def read_csv(path: Path) -> list[dict]:
+    """Rows of a results.csv (numbers parsed)."""
+    def parse(value: str):
+        try:
+            return float(value)
+        except ValueError:
+            return value
+    with open(path, newline="") as f:
+        return [{k: parse(v) for k, v in row.items()} for row in csv.DictReader(f)]

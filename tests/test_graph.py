@@ -1,0 +1,159 @@
+"""The closed loop: bridge and fleet nodes over DDS, against direct mode and across processes."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import xml.etree.ElementTree as ET
+from collections import Counter
+
+import pytest
+from rampgame_msgs.msg import GameDecisions
+from rclpy.experimental import EventsExecutor
+from rclpy.node import Node
+from rclpy.parameter import Parameter
+
+from conftest import REPO
+from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_bringup.metrics import MetricsCollector
+from rampgame_bringup.moves import MovesModel
+from rampgame_bringup.recorder_node import StatesPairer
+from rampgame_cav.fleet_node import CavFleetNode
+from ros_helpers import spin_until
+from sumo_bridge.bridge_node import SumoBridgeNode
+from sumo_bridge.core import BridgeCore
+from sumo_bridge.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_DECISIONS, TOPIC_LEGACY_STATES
+from sumo_bridge.scenario import ScenarioConfig
+from rampgame_msgs.msg import VehicleStates
+
+
+def _params(scenario: ScenarioConfig, out) -> list[Parameter]:
+    from sumo_bridge.parameters import flatten
+    values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
+    values.update({"output_dir": str(out), "startup_timeout": 10.0})
+    return [Parameter(k, value=v) for k, v in values.items()]
+
+
+class Watcher(Node):
+    """Counts the games the fleet reports and feeds a metrics collector from the states."""
+
+    def __init__(self, context, scenario: ScenarioConfig) -> None:
+        super().__init__("watcher", context=context)
+        self.games: Counter = Counter()
+        self.roles_per_pair_step: dict = {}
+        self.pairer = StatesPairer()
+        self.pairer.collector = MetricsCollector(scenario.bridge.step_length,
+                                                 scenario.network.geometry.merge_zone_length)
+        self.create_subscription(GameDecisions, TOPIC_DECISIONS, self._on_games, STEP_QOS)
+        for topic in (TOPIC_LEGACY_STATES, TOPIC_CAV_STATES):
+            self.create_subscription(VehicleStates, topic, lambda m, t=topic: self.pairer.add(t, m), STEP_QOS)
+
+    def _on_games(self, msg: GameDecisions) -> None:
+        for d in msg.decisions:
+            self.games[d.game_type] += 1
+            if d.game_type == 1:
+                self.roles_per_pair_step.setdefault((msg.step, frozenset((d.ego, d.competitor))), []).append(d.role)
+
+
+def _in_process(ros_context, scenario: ScenarioConfig, out):
+    executor = EventsExecutor(context=ros_context)
+    bridge = SumoBridgeNode(context=ros_context, parameter_overrides=_params(scenario, out))
+    fleet = CavFleetNode(executor, context=ros_context)
+    watcher = Watcher(ros_context, scenario)
+    for node in (bridge, fleet, watcher):
+        executor.add_node(node)
+    try:
+        assert spin_until(executor, lambda: bridge.done, timeout_sec=600)
+        spin_until(executor, lambda: False, timeout_sec=0.5)  # let the last messages land
+    finally:
+        fleet.destroy_node()
+        bridge.destroy_node()
+        watcher.destroy_node()
+    return bridge, watcher
+
+
+def _direct(scenario: ScenarioConfig, out) -> tuple[BridgeCore, MetricsCollector]:
+    core = BridgeCore(scenario, out)
+    collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
+    run_direct(core, DirectAgents(core), lambda d: collector.observe(d.step, d.ids, d.origin.tolist(),
+                                                                     d.lane.tolist(), d.s.tolist(), d.speed.tolist()))
+    core.close()
+    return core, collector
+
+
+SIXTY_SECONDS = ScenarioConfig().replace("demand", flow_veh_per_h=2400.0, duration=60.0, penetration=1.0,
+                                         seed=3).replace("bridge", end_time=60.0)
+
+
+def test_full_cav_closed_loop_in_one_process(ros_context, tmp_path):
+    bridge, watcher = _in_process(ros_context, SIXTY_SECONDS, tmp_path / "dds")
+    c = bridge.core.counters
+    assert c.fallback_steps == 0, "some step's command set was incomplete"
+    assert c.collisions == 0 and c.teleports == 0
+    assert c.controlled_steps > 10000
+    assert watcher.games[1] > 100, "no cooperative games among CAVs"
+    # both CAVs of a cooperative pair, at one step, hold complementary roles
+    pairs = [roles for roles in watcher.roles_per_pair_step.values() if len(roles) == 2]
+    assert pairs and all(sorted(r) == [1, 2] for r in pairs)
+    merge = watcher.pairer.collector.result(MovesModel.load())["merge"]
+    assert merge["merged"] > 0 and merge["merged"] == merge["within_zone"]
+
+
+def test_mixed_traffic_plays_non_cooperative_games(ros_context, tmp_path):
+    scenario = SIXTY_SECONDS.replace("demand", penetration=0.3, flow_veh_per_h=3400.0)
+    bridge, watcher = _in_process(ros_context, scenario, tmp_path / "dds")
+    assert watcher.games[0] > 0, "no game against a legacy vehicle"
+    assert bridge.core.counters.collisions == 0 and bridge.core.counters.fallback_steps == 0
+
+
+def test_direct_mode_equals_the_dds_graph(ros_context, tmp_path):
+    scenario = SIXTY_SECONDS.replace("demand", penetration=0.7, flow_veh_per_h=3400.0)
+    bridge, watcher = _in_process(ros_context, scenario, tmp_path / "dds")
+    core, collector = _direct(scenario, tmp_path / "direct")
+    moves = MovesModel.load()
+    assert watcher.pairer.collector.result(moves) == collector.result(moves)
+    assert vars(bridge.core.counters) == vars(core.counters)
+    assert _trips(tmp_path / "dds" / "tripinfo.xml") == _trips(tmp_path / "direct" / "tripinfo.xml")
+
+
+def _trips(path) -> list[dict]:
+    """SUMO's tripinfo records (its header names the date, so compare the records)."""
+    return [dict(t.attrib) for t in ET.parse(path).getroot().iter("tripinfo")]
+
+
+def _cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(["python", "-m", "rampgame_bringup.cli", *args], capture_output=True, text=True,
+                          timeout=900, cwd=REPO)
+
+
+def _metrics(path) -> dict:
+    document = json.loads(path.read_text())
+    document.pop("wall_time_s")  # wall-clock time: the only number that is not reproducible
+    document.pop("mode")
+    return document
+
+
+@pytest.mark.slow
+def test_separate_processes_two_fleets_and_a_bag_match_direct_mode(tmp_path):
+    common = ["--demand", "3400", "--penetration", "0.7", "--seed", "2", "--duration", "40"]
+    ros = _cli("run", *common, "--mode", "ros", "--fleets", "2", "--bag", str(tmp_path / "bag"),
+               "--out", str(tmp_path / "ros"))
+    assert ros.returncode == 0, ros.stderr + (tmp_path / "ros" / "graph.log").read_text()
+    direct = _cli("run", *common, "--mode", "direct", "--out", str(tmp_path / "direct"))
+    assert direct.returncode == 0, direct.stderr
+    assert _metrics(tmp_path / "ros" / "metrics.json") == _metrics(tmp_path / "direct" / "metrics.json")
+    analyzed = json.loads(_cli("analyze", str(tmp_path / "bag")).stdout)
+    recorded = json.loads((tmp_path / "ros" / "recorder_metrics.json").read_text())
+    assert analyzed == recorded
+
+
+def test_same_seed_same_bytes_other_seed_other_numbers(tmp_path):
+    runs = {}
+    for name, seed in (("a", 4), ("b", 4), ("c", 5)):
+        result = _cli("run", "--demand", "2400", "--penetration", "0.7", "--seed", str(seed), "--duration", "30",
+                      "--mode", "direct", "--out", str(tmp_path / name))
+        assert result.returncode == 0, result.stderr
+        text = (tmp_path / name / "metrics.json").read_text()
+        runs[name] = "\n".join(line for line in text.splitlines() if '"wall_time_s"' not in line)
+    assert runs["a"] == runs["b"]
+    assert runs["a"] != runs["c"]
