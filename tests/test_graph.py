@@ -28,7 +28,7 @@ from rampgame_msgs.msg import VehicleStates
 
 
 def _params(scenario: ScenarioConfig, out) -> list[Parameter]:
-    from sumo_bridge.parameters import flatten
+    from sumo_bridge.config_tree import flatten
     values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
     values.update({"output_dir": str(out), "startup_timeout": 10.0})
     return [Parameter(k, value=v) for k, v in values.items()]
@@ -141,7 +141,9 @@ def test_separate_processes_two_fleets_and_a_bag_match_direct_mode(tmp_path):
     assert ros.returncode == 0, ros.stderr + (tmp_path / "ros" / "graph.log").read_text()
     direct = _cli("run", *common, "--mode", "direct", "--out", str(tmp_path / "direct"))
     assert direct.returncode == 0, direct.stderr
-    assert _metrics(tmp_path / "ros" / "metrics.json") == _metrics(tmp_path / "direct" / "metrics.json")
+    ros_metrics, direct_metrics = _metrics(tmp_path / "ros" / "metrics.json"), _metrics(tmp_path / "direct" / "metrics.json")
+    differing = {k: (ros_metrics[k], direct_metrics[k]) for k in ros_metrics if ros_metrics[k] != direct_metrics[k]}
+    assert not differing
     analyzed = json.loads(_cli("analyze", str(tmp_path / "bag")).stdout)
     recorded = json.loads((tmp_path / "ros" / "recorder_metrics.json").read_text())
     assert analyzed == recorded

@@ -113,3 +113,8 @@ def test_missing_net_file_and_unknown_edges_are_clear_errors(tmp_path):
     with pytest.raises(ValueError, match="cannot read network"):
         BridgeCore(ScenarioConfig.from_mapping({"network": {"net_file": str(malformed)}}), tmp_path)
     shutil.rmtree(tmp_path / "n")
+
+
+def test_shipped_parameter_file_holds_the_defaults():
+    from conftest import REPO
+    assert ScenarioConfig.from_yaml(REPO / "src" / "sumo_bridge" / "config" / "scenario.yaml") == ScenarioConfig()

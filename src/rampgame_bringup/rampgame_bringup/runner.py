@@ -20,7 +20,7 @@ from rampgame_bringup.metrics import MetricsCollector, tripinfo_summary
 from rampgame_bringup.moves import MovesModel
 from rampgame_cav.strategy import StrategyConfig
 from sumo_bridge.core import BridgeCore, StepData
-from sumo_bridge.parameters import flatten
+from sumo_bridge.config_tree import flatten
 from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.simulation import sumo_version
 

@@ -8,38 +8,14 @@ dataclass default as its typed default, so a ROS parameter file keyed
 
 from __future__ import annotations
 
-import dataclasses
 from typing import Any
 
 from rcl_interfaces.msg import FloatingPointRange, ParameterDescriptor
 from rclpy.node import Node
 
+from sumo_bridge.config_tree import flatten, unflatten
+
 UNIT_RANGES = {"demand.penetration", "demand.ramp_share", "v2v.loss", "radar.detection_probability"}
-
-
-def flatten(config: Any, prefix: str = "") -> dict[str, Any]:
-    """Leaf path -> value (tuples become lists) of a dataclass tree."""
-    flat: dict[str, Any] = {}
-    for f in dataclasses.fields(config):
-        value = getattr(config, f.name)
-        path = f"{prefix}{f.name}"
-        if dataclasses.is_dataclass(value):
-            flat.update(flatten(value, path + "."))
-        else:
-            flat[path] = list(value) if isinstance(value, tuple) else value
-    return flat
-
-
-def unflatten(flat: dict[str, Any]) -> dict[str, Any]:
-    """Inverse of :func:`flatten` into nested mappings."""
-    nested: dict[str, Any] = {}
-    for path, value in flat.items():
-        *parents, leaf = path.split(".")
-        node = nested
-        for name in parents:
-            node = node.setdefault(name, {})
-        node[leaf] = value
-    return nested
 
 
 def declare_config_parameters(node: Node, prefix: str, defaults: Any) -> list[str]:

@@ -17,6 +17,7 @@ from typing import Any
 
 import yaml
 
+from sumo_bridge.config_tree import unflatten
 from sumo_bridge.demand import DemandSpec, DriverTypeRange, VehicleParameters
 from sumo_bridge.frame import Routes
 from sumo_bridge.network import (MAINLINE_IN_EDGE, MAINLINE_OUT_EDGE, MERGE_EDGE, RAMP_EDGE, NetworkGeometry)
@@ -64,7 +65,7 @@ class BridgeConfig:
     """How the bridge runs SUMO and waits for the agents."""
 
     step_length: float = 0.02          # s
-    command_timeout: float = 2.0       # s of wall time before a missing CAV falls back to SUMO
+    command_timeout: float = 10.0      # s of wall time before a missing CAV falls back to SUMO
     realtime: bool = False             # pace the simulation to the wall clock
     gui: bool = False                  # run sumo-gui through TraCI instead of libsumo
     end_time: float = 0.0              # s; 0: run until the demand is served and the network empty
@@ -109,7 +110,9 @@ class ScenarioConfig:
         if not isinstance(data, dict):
             raise ValueError(f"scenario file {path} must hold a mapping")
         if "/**" in data:
-            data = (data["/**"] or {}).get("ros__parameters", {}).get("scenario", {})
+            params = (data["/**"] or {}).get("ros__parameters", {})
+            dotted = {k[len("scenario."):]: v for k, v in params.items() if k.startswith("scenario.")}
+            data = {**params.get("scenario", {}), **unflatten(dotted)}
         return cls.from_mapping(data)
 
     def replace(self, section: str, **changes: Any) -> "ScenarioConfig":
