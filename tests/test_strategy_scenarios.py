@@ -70,9 +70,25 @@ def test_mainline_cav_with_a_free_left_lane_changes_lanes_instead_of_playing():
     strategy = GameTheoryStrategy()
     ego = EgoState("main.1", Origin.MAINLINE, 0, -60.0, 20.0, 0.0, 5.0)
     ramp_vehicle = Detection("ramp.1", LANE_RAMP, 3.0, -2.0, 5.0)
-    decision = strategy.decide(Observation(0, ego, (ramp_vehicle,)))
-    assert decision.target_lane == 1
-    assert decision.games == ()
+    confirm = StrategyConfig().lane_change_confirm_steps
+    decisions = [strategy.decide(Observation(k, ego, (ramp_vehicle,))) for k in range(confirm)]
+    # it plays while the free gap is being confirmed, then changes lanes instead of playing
+    assert all(d.target_lane is None and d.games for d in decisions[:-1])
+    assert decisions[-1].target_lane == 1
+    assert decisions[-1].games == ()
+
+
+def test_one_radar_frame_missing_a_neighbour_does_not_trigger_a_lane_change():
+    strategy = GameTheoryStrategy()
+    ego = EgoState("main.1", Origin.MAINLINE, 0, -60.0, 20.0, 0.0, 5.0)
+    ramp_vehicle = Detection("ramp.1", LANE_RAMP, 3.0, -2.0, 5.0)
+    beside = Detection("main.2", 1, 1.0, 0.0, 5.0)
+    # the first frame misses the car beside (never seen before, so no track to coast): a lane change
+    # decided on that frame alone would hit it
+    frames = [(ramp_vehicle,)] + [(ramp_vehicle, beside)] * 6
+    assert all(strategy.decide(Observation(k, ego, f)).target_lane is None for k, f in enumerate(frames))
+    hasty = GameTheoryStrategy(StrategyConfig(lane_change_confirm_steps=1))
+    assert hasty.decide(Observation(0, ego, frames[0])).target_lane == 1
 
 
 def test_mainline_cav_with_a_busy_left_lane_plays_instead():

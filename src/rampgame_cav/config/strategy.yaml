@@ -11,6 +11,7 @@
       consensus_k: 0.5
       consensus_gamma: 2.5
       speed_gain: 0.5
+      track_coast_steps: 25
       conflict_horizon: 2.0
       safe_distance: 5.0
       safe_distance_time_gap: 1.0
@@ -23,6 +24,8 @@
       lane_change_min_gap: 5.0
       lane_change_time_gap: 0.5
       lane_change_min_ttc: 4.0
+      lane_change_confirm_steps: 5
+      lane_change_cooldown_steps: 50
       zone_end_margin: 2.0
       comfortable_decel: 3.0
       identification_timeout_steps: 5

@@ -51,6 +51,8 @@ class StrategyConfig:
     lane_change_min_gap: float = 5.0     # m, minimum gap to the target lane's leader and follower
     lane_change_time_gap: float = 0.5    # s, the gap must also exceed this times the follower's speed
     lane_change_min_ttc: float = 4.0     # s, minimum TTC to the target lane's leader and follower
+    lane_change_confirm_steps: int = 5   # the gap must test safe this many steps in a row (radar misses)
+    lane_change_cooldown_steps: int = 50  # no new lane change this many steps after the last one
     # end of the merging zone
     zone_end_margin: float = 2.0         # m, a ramp vehicle that cannot merge stops this far before the end
     comfortable_decel: float = 3.0       # m/s^2, braking for the end of the zone starts at this level
@@ -91,6 +93,11 @@ class StrategyConfig:
         if self.identification_timeout_steps < 1:
             raise ValueError(f"strategy.identification_timeout_steps must be >= 1, "
                              f"got {self.identification_timeout_steps}")
+        if self.lane_change_confirm_steps < 1:
+            raise ValueError(f"strategy.lane_change_confirm_steps must be >= 1, got {self.lane_change_confirm_steps}")
+        if self.lane_change_cooldown_steps < 0:
+            raise ValueError(f"strategy.lane_change_cooldown_steps must be >= 0, "
+                             f"got {self.lane_change_cooldown_steps}")
         if self.track_coast_steps < 0:
             raise ValueError(f"strategy.track_coast_steps must be >= 0, got {self.track_coast_steps}")
         if self.cooperative_info_max_age_steps < 1:

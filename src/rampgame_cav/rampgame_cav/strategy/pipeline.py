@@ -46,6 +46,9 @@ class GameTheoryStrategy:
         self.players = PlayerRegistry(self.config.identification_timeout_steps,
                                       self.config.cooperative_info_max_age_steps)
         self.tracks: TrackMemory | None = None
+        self._lane: int | None = None           # the ego's lane at the previous step
+        self._last_lane_change = -(10 ** 9)     # step of the ego's last lane change
+        self._safe_streak = (None, 0)           # (target lane, steps in a row its gap tested safe)
 
     def decide(self, observation: Observation) -> Decision:
         """Run modules 1-6 for one step: the command, the V2V to send and the games played."""
@@ -53,6 +56,9 @@ class GameTheoryStrategy:
         if self.tracks is None:
             self.tracks = TrackMemory(cfg.track_coast_steps, geometry.step_length)
         detections = self.tracks.update(step, observation.detections)
+        if self._lane is not None and ego.lane != self._lane:
+            self._last_lane_change = step
+        self._lane = ego.lane
         for message in observation.v2v:
             self.players.receive(message)
         self.players.forget_old(step)
@@ -72,7 +78,7 @@ class GameTheoryStrategy:
 
         # Module 2: conflict avoidance, a mainline vehicle changes lanes instead of playing
         if competitors and ego.lane == 0 and geometry.mainline_lanes >= 2 \
-                and is_lane_change_safe(cfg, ego, detections, 1):
+                and self._confirmed_safe(step, ego, detections, 1):
             a = min(base, self._lane_acceleration(ego, detections, 1))
             return Decision(clamp_acceleration(cfg, a), target_lane=1, outgoing=_responses(observation, set()))
 
@@ -95,7 +101,7 @@ class GameTheoryStrategy:
         # Module 6: merge when the gap is safe, otherwise do not run past the end of the zone
         target_lane = None
         if is_unmerged_ramp(ego.lane, ego.s, geometry):
-            if ego.s >= 0.0 and is_lane_change_safe(cfg, ego, detections, 0):
+            if ego.s >= 0.0 and self._confirmed_safe(step, ego, detections, 0):
                 target_lane = 0
                 acceleration = min(acceleration, self._lane_acceleration(ego, detections, 0))
             else:
@@ -105,6 +111,18 @@ class GameTheoryStrategy:
         if games:
             role = Role.FOLLOWER if any(g.role == Role.FOLLOWER for g in games) else Role.LEADER
         return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), tuple(games))
+
+    def _confirmed_safe(self, step: int, ego: EgoState, detections: tuple[Detection, ...], target: int) -> bool:
+        """The lane change into ``target`` passed the gap test ``lane_change_confirm_steps`` steps in a row
+        (one radar frame that misses a neighbour is not enough) and the cooldown since the last one is over."""
+        cfg = self.config
+        if step - self._last_lane_change < cfg.lane_change_cooldown_steps:
+            self._safe_streak = (target, 0)
+            return False
+        lane, streak = self._safe_streak
+        streak = (streak if lane == target else 0) + 1 if is_lane_change_safe(cfg, ego, detections, target) else 0
+        self._safe_streak = (target, streak)
+        return streak >= cfg.lane_change_confirm_steps
 
     def _lane_acceleration(self, ego: EgoState, detections: tuple[Detection, ...], lane: int) -> float:
         """Speed tracking, limited by consensus following (Eq. 1) of the nearest leader in ``lane``."""
