@@ -24,4 +24,4 @@ RUN rm -rf ros_ws/build ros_ws/install ros_ws/log .venv \
 
 COPY docker/entrypoint.sh /entrypoint.sh
 ENTRYPOINT ["/entrypoint.sh"]
-CMD ["ros2", "run", "rampgame_bringup", "rampgame", "smoke", "--out", "/rampgame/results/smoke"]
+CMD ["ros2", "run", "rampgame_bringup", "rampgame", "sweep", "--mode", "ros", "--out", "/rampgame/results"]

@@ -94,6 +94,8 @@ class SumoSimulation:
             "--seed", str(options.seed),
             "--collision.action", options.collision_action,
             "--collision.check-junctions", "true",
+            # a collision is physical contact; SUMO's default also flags any gap below minGap (5 m here)
+            "--collision.mingap-factor", "0",
             "--no-step-log", "true",
             "--no-warnings", "true",
             "--duration-log.disable", "true",
