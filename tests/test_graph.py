@@ -146,6 +146,7 @@ def test_separate_processes_two_fleets_and_a_bag_match_direct_mode(tmp_path):
     assert not differing
     analyzed = json.loads(_cli("analyze", str(tmp_path / "bag")).stdout)
     recorded = json.loads((tmp_path / "ros" / "recorder_metrics.json").read_text())
+    assert recorded.pop("recorder_missing_steps") == 0
     assert analyzed == recorded
 
 

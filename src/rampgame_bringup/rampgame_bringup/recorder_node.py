@@ -49,6 +49,11 @@ class StatesPairer:
     def __init__(self) -> None:
         self.collector: MetricsCollector | None = None
         self._pending: dict[int, dict[str, VehicleStates]] = {}
+        self.observed: set[int] = set()
+
+    def missing_steps(self) -> int:
+        """Steps between the first and the last observed one that never became a complete pair."""
+        return (max(self.observed) - min(self.observed) + 1 - len(self.observed)) if self.observed else 0
 
     def add(self, topic: str, msg: VehicleStates) -> None:
         parts = self._pending.setdefault(msg.step, {})
@@ -56,6 +61,7 @@ class StatesPairer:
         if len(parts) == 2 and self.collector is not None:
             legacy, cavs = parts[p.TOPIC_LEGACY_STATES], parts[p.TOPIC_CAV_STATES]
             del self._pending[msg.step]
+            self.observed.add(msg.step)
             self.collector.observe(msg.step, [*legacy.id, *cavs.id], [*legacy.origin, *cavs.origin],
                                    [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed])
 
@@ -95,6 +101,7 @@ class RecorderNode(Node):
         self.done = True
         collector = self.pairer.collector
         result = collector.result(MovesModel.load()) if collector else {}
+        result["recorder_missing_steps"] = self.pairer.missing_steps()
         if collector:
             collector.write_trajectories(self.output_dir / "trajectories.npz")
         (self.output_dir / "recorder_metrics.json").write_text(json.dumps(result) + "\n")

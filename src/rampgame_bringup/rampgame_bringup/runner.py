@@ -182,6 +182,9 @@ def run_ros_mode(spec: RunSpec, launch_script: Path) -> dict:
         raise RuntimeError(f"the ROS graph exited with {code}; see {spec.out / 'graph.log'}")
     summary = json.loads((spec.out / "sumo" / "bridge_summary.json").read_text())
     collected = json.loads((spec.out / "recorder_metrics.json").read_text())
+    if collected.get("recorder_missing_steps"):
+        raise RuntimeError(f"the recorder lost {collected['recorder_missing_steps']} steps of vehicle states "
+                           f"(it fell behind the bridge): metrics would be wrong, so none are written")
     origin = {d.vehicle_id: d.origin for d in _departures(scenario)}
     metrics = assemble_metrics(spec, scenario, collected, summary, spec.out / "sumo" / "tripinfo.xml",
                                lambda v: origin.get(v, 0), wall)

@@ -1,6 +1,7 @@
 """The lockstep protocol on the wire: topic names and QoS profiles, defined once.
 
-Every per-step topic is reliable and volatile, deep enough to hold a burst of steps; the
+Every per-step topic is reliable and volatile, 2000 deep (40 s of simulation) so that a slow
+subscriber such as a recorder writing a bag can lag without losing samples; the
 scenario description is latched (transient local) so a late-joining agent still gets it.
 Step k's messages may arrive in any order across topics: receivers match them by step id.
 See docs/architecture.md for one step's sequence.
@@ -23,7 +24,7 @@ TOPIC_INVITATIONS = "/v2v/invitations"
 TOPIC_RESPONSES = "/v2v/responses"
 TOPIC_DECISIONS = "/game_decisions"
 
-STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=200, reliability=ReliabilityPolicy.RELIABLE,
+STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
