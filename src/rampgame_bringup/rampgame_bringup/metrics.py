@@ -20,7 +20,6 @@ import numpy as np
 
 from rampgame_bringup.moves import METERS_PER_MILE, MovesModel
 
-ORIGIN_RAMP = 1
 LANE_RAMP = -1
 CLASSES = {0: "mainline", 1: "ramp"}
 STOP_SPEED = 0.1  # m/s

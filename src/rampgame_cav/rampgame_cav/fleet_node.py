@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import hashlib
-import math
 import sys
 import time
 from collections import defaultdict
@@ -31,7 +30,6 @@ from sumo_bridge.protocol import (LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC
                                   TOPIC_INVITATIONS, TOPIC_RADAR, TOPIC_RESPONSES, TOPIC_RUN_STATUS, TOPIC_SCENARIO,
                                   TOPIC_STEP, stamp)
 
-NAN = math.nan
 V2VKey = tuple[str, str, int, int]  # recipient, sender, kind, sent step
 
 

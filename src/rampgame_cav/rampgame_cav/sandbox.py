@@ -13,7 +13,7 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from rampgame_cav.strategy import (LANE_RAMP, Detection, EgoState, GameRecord, GameTheoryStrategy, Geometry,
+from rampgame_cav.strategy import (Detection, EgoState, GameRecord, GameTheoryStrategy, Geometry,
                                    MergingStrategy, Observation, Origin, Role, StrategyConfig, V2VMessage)
 
 

@@ -18,7 +18,7 @@ from typing import Any
 import yaml
 
 from sumo_bridge.config_tree import unflatten
-from sumo_bridge.demand import DemandSpec, DriverTypeRange, VehicleParameters
+from sumo_bridge.demand import DemandSpec, VehicleParameters
 from sumo_bridge.frame import Routes
 from sumo_bridge.network import (MAINLINE_IN_EDGE, MAINLINE_OUT_EDGE, MERGE_EDGE, RAMP_EDGE, NetworkGeometry)
 from sumo_bridge.radar import RadarConfig
