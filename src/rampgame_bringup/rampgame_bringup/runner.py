@@ -81,6 +81,7 @@ def assemble_metrics(spec: RunSpec, scenario: ScenarioConfig, collected: dict, b
         "teleports": bridge_summary["teleports"],
         "cav_teleports": bridge_summary["cav_teleports"],
         "emergency_brakes": bridge_summary["emergency_brakes"],
+        "cav_emergency_brakes": bridge_summary["cav_emergency_brakes"],
         "vehicles_inserted": bridge_summary["inserted"],
         "vehicles_arrived": bridge_summary["arrived"],
         "fallback_steps": bridge_summary["fallback_steps"],

@@ -28,6 +28,7 @@ from sumo_bridge.v2v import Delivery, V2VChannel
 LOG = logging.getLogger("sumo_bridge")
 ROLE_COLORS = {0: (255, 0, 0, 255), 1: (255, 140, 0, 255), 2: (0, 120, 255, 255)}  # free, leader, follower
 FALLBACK_COLOR = (160, 160, 160, 255)
+EMERGENCY_MARGIN = 0.01  # m/s^2 beyond vehicles.decel before a braking counts as an emergency
 
 
 @dataclass(frozen=True, slots=True)
@@ -51,7 +52,8 @@ class RunCounters:
     cav_collisions: int = 0
     teleports: int = 0
     cav_teleports: int = 0
-    emergency_brakes: int = 0
+    emergency_brakes: int = 0       # onsets of braking beyond vehicles.decel (into the emergency range)
+    cav_emergency_brakes: int = 0
     fallback_steps: int = 0
     rejected_commands: int = 0
     clamped_commands: int = 0
@@ -124,7 +126,7 @@ class BridgeCore:
         self.finished = False
         self.truncated = False
         self._controlled: set[str] = set()
-        self._emergency: set[str] = set()
+        self._braking_hard: set[str] = set()
         self._seen_collisions: set[tuple[str, str]] = set()
         self._samples: dict[str, VehicleSample] = {}
         self.current = self._step_data(0, 0.0, (), (), set(), ())
@@ -217,9 +219,6 @@ class BridgeCore:
                 c.cav_collisions += any(v in self._cav_ids for v in pair)
         c.teleports += len(counts.teleported)
         c.cav_teleports += sum(v in self._cav_ids for v in counts.teleported)
-        emergency = set(counts.emergency_stopping)
-        c.emergency_brakes += len(emergency - self._emergency)
-        self._emergency = emergency
         self._controlled.difference_update(counts.arrived)
         self._samples = self.sim.vehicles()
         step = self.current.step + 1
@@ -228,7 +227,17 @@ class BridgeCore:
         left = tuple(v for v in counts.arrived if v in self._cav_ids)
         self.current = self._step_data(step, counts.time, entered, left, cavs_present,
                                        tuple(self.channel.due(step, cavs_present)))
+        self._count_emergency_brakes()
         self._update_finished(counts.time, counts.min_expected)
+
+    def _count_emergency_brakes(self) -> None:
+        data = self.current
+        limit = -self.scenario.vehicles.decel - EMERGENCY_MARGIN
+        braking = {data.ids[i] for i in np.flatnonzero(data.acceleration < limit)}
+        onsets = braking - self._braking_hard
+        self.counters.emergency_brakes += len(onsets)
+        self.counters.cav_emergency_brakes += sum(v in self._cav_ids for v in onsets)
+        self._braking_hard = braking
 
     def _update_finished(self, time: float, min_expected: int) -> None:
         bridge = self.scenario.bridge

@@ -45,7 +45,6 @@ class StepCounts:
     arrived: tuple[str, ...]
     colliding: tuple[str, ...]
     teleported: tuple[str, ...]
-    emergency_stopping: tuple[str, ...]
     min_expected: int
     collisions: tuple[tuple[str, str], ...]  # (collider, victim) of every collision SUMO saw this step
 
@@ -113,7 +112,7 @@ class SumoSimulation:
         self._sim_vars = (
             tc.VAR_TIME, tc.VAR_DEPARTED_VEHICLES_IDS, tc.VAR_ARRIVED_VEHICLES_IDS,
             tc.VAR_COLLIDING_VEHICLES_IDS, tc.VAR_TELEPORT_STARTING_VEHICLES_IDS,
-            tc.VAR_EMERGENCYSTOPPING_VEHICLES_IDS, tc.VAR_MIN_EXPECTED_VEHICLES,
+            tc.VAR_MIN_EXPECTED_VEHICLES,
         )
         self._vehicle_vars = (
             tc.VAR_ROAD_ID, tc.VAR_LANE_INDEX, tc.VAR_LANEPOSITION, tc.VAR_SPEED, tc.VAR_ACCELERATION,
@@ -138,8 +137,7 @@ class SumoSimulation:
             arrived=tuple(r[v[2]]),
             colliding=tuple(r[v[3]]),
             teleported=tuple(r[v[4]]),
-            emergency_stopping=tuple(r[v[5]]),
-            min_expected=int(r[v[6]]),
+            min_expected=int(r[v[5]]),
             collisions=tuple((c.collider, c.victim) for c in self._api.simulation.getCollisions())
             if r[v[3]] else (),
         )
