@@ -19,6 +19,7 @@ from collections import defaultdict
 import rclpy
 from rampgame_msgs.msg import (CavCommands, GameDecision, GameDecisions, GameInvitations, GameResponses,
                                RadarDetections, RunStatus, ScenarioInfo, StepInfo, VehicleStates)
+from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -61,24 +62,30 @@ class StepBuffer:
         self.cav_states: dict[int, VehicleStates] = {}
         self.radar: dict[int, RadarDetections] = {}
         self.v2v: dict[V2VKey, V2VMessage] = {}
+        self.dropped: set[V2VKey] = set()  # malformed messages: lost, never waited for
         self.malformed = 0
 
     def add_v2v(self, msg: GameInvitations | GameResponses, kind: V2VKind, wanted) -> None:
-        """Store the messages of a batch whose recipient satisfies ``wanted``; drop malformed ones."""
-        n = min(len(msg.sender), len(msg.recipient), len(msg.s), len(msg.speed), len(msg.acceleration),
-                len(msg.length), len(msg.origin), len(msg.lane), len(msg.cost_lead), len(msg.cost_follow))
+        """Store the messages of a batch whose recipient satisfies ``wanted``; drop and count malformed ones.
+
+        An entry is malformed when it has a non-finite or negative value, an unknown origin, or
+        when the batch's arrays are ragged (the entries past the shortest array)."""
+        lengths = [len(msg.sender), len(msg.recipient), len(msg.s), len(msg.speed), len(msg.acceleration),
+                   len(msg.length), len(msg.origin), len(msg.lane), len(msg.cost_lead), len(msg.cost_follow)]
+        n = min(lengths)
+        self.malformed += max(lengths) - n
         for i in range(n):
             if not wanted(msg.recipient[i]):
                 continue
+            key = (msg.recipient[i], msg.sender[i], int(kind), msg.step)
             try:
-                message = V2VMessage(kind, msg.sender[i], msg.recipient[i], msg.step, float(msg.s[i]),
-                                     float(msg.speed[i]), float(msg.acceleration[i]), float(msg.length[i]),
-                                     Origin(msg.origin[i]), int(msg.lane[i]), float(msg.cost_lead[i]),
-                                     float(msg.cost_follow[i]))
+                self.v2v[key] = V2VMessage(kind, msg.sender[i], msg.recipient[i], msg.step, float(msg.s[i]),
+                                           float(msg.speed[i]), float(msg.acceleration[i]), float(msg.length[i]),
+                                           Origin(msg.origin[i]), int(msg.lane[i]), float(msg.cost_lead[i]),
+                                           float(msg.cost_follow[i]))
             except ValueError:
-                self.malformed += 1  # a CAV cannot trust it: dropped and counted
-                continue
-            self.v2v[(message.recipient, message.sender, int(kind), msg.step)] = message
+                self.malformed += 1  # a CAV cannot trust it: it counts as lost
+                self.dropped.add(key)
 
     def drop_before(self, step: int) -> None:
         for table in (self.step_info, self.cav_states, self.radar):
@@ -86,6 +93,7 @@ class StepBuffer:
                 del table[k]
         for key in [key for key in self.v2v if key[3] < step - 1000]:
             del self.v2v[key]
+        self.dropped = {key for key in self.dropped if key[3] >= step - 1000}
 
 
 class CavFleetNode(Node):
@@ -98,6 +106,8 @@ class CavFleetNode(Node):
         self.declare_parameter("partition_index", 0)
         self.declare_parameter("partition_count", 1)
         self.declare_parameter("vehicle_id", "")
+        self.declare_parameter("excluded_vehicles", "", ParameterDescriptor(
+            description="comma-separated CAVs this fleet leaves to other hosts (a cav_agent process each)"))
         self.declare_parameter("bridge_timeout", 30.0)
         self._executor = executor
         strategy_file = self.get_parameter("strategy_file").value
@@ -108,12 +118,14 @@ class CavFleetNode(Node):
         if not 0 <= self._index < self._count:
             raise ValueError(f"partition_index must lie in [0, partition_count), got {self._index} of {self._count}")
         self._only = self.get_parameter("vehicle_id").value
+        self._excluded = {v for v in self.get_parameter("excluded_vehicles").value.split(",") if v}
         self._bridge_timeout = self.get_parameter("bridge_timeout").value
         self.geometry: Geometry | None = None
         self.agents: dict[str, CavAgentNode] = {}
         self.buffer = StepBuffer()
         self.next_step = 0
         self.done = False
+        self.bridge_lost = False
         self.exit_reason = ""
         self.first_step: int | None = None
         self._last_step_wall = time.monotonic()
@@ -136,7 +148,7 @@ class CavFleetNode(Node):
         """Whether this fleet hosts the CAV."""
         if self._only:
             return vehicle_id == self._only
-        return partition_of(vehicle_id, self._count) == self._index
+        return vehicle_id not in self._excluded and partition_of(vehicle_id, self._count) == self._index
 
     # -- inputs -------------------------------------------------------------------------
     def _on_scenario(self, msg: ScenarioInfo) -> None:
@@ -160,7 +172,11 @@ class CavFleetNode(Node):
         self._try_compute()
 
     def _on_v2v(self, msg, kind: V2VKind) -> None:
+        before = self.buffer.malformed
         self.buffer.add_v2v(msg, kind, self.hosts)
+        if self.buffer.malformed > before:
+            self.get_logger().warning(f"step {msg.step}: dropped {self.buffer.malformed - before} malformed V2V "
+                                      f"entries ({self.buffer.malformed} so far)", throttle_duration_sec=1.0)
         self._try_compute()
 
     def _on_status(self, msg: RunStatus) -> None:
@@ -169,8 +185,14 @@ class CavFleetNode(Node):
             self.exit_reason = f"run finished at step {msg.step}"
 
     def _watch_bridge(self) -> None:
-        if self.first_step is not None and not self.done and time.monotonic() - self._last_step_wall > self._bridge_timeout:
-            self.done = True
+        if self.first_step is None and self.count_publishers(TOPIC_STEP) > 0:
+            self._last_step_wall = time.monotonic()  # the bridge is up, waiting for other hosts before step 0
+        if self.done or time.monotonic() - self._last_step_wall <= self._bridge_timeout:
+            return
+        self.done = self.bridge_lost = True
+        if self.first_step is None:
+            self.exit_reason = f"no step from the bridge within {self._bridge_timeout:.0f} s of start: is it running?"
+        else:
             self.exit_reason = (f"no step from the bridge for {self._bridge_timeout:.0f} s after step "
                                 f"{self.next_step}: the bridge is gone")
 
@@ -197,8 +219,9 @@ class CavFleetNode(Node):
                 return False
             due = [(info.v2v_recipient[i], info.v2v_sender[i], int(info.v2v_kind[i]), int(info.v2v_sent_step[i]))
                    for i in range(len(info.v2v_recipient)) if self.hosts(info.v2v_recipient[i])]
-            # a message sent before this fleet joined will never come: it counts as lost
-            due = [key for key in due if key in buffer.v2v or key[3] >= self.first_step]
+            # a message sent before this fleet joined will never come, a malformed one was dropped: both are lost
+            due = [key for key in due
+                   if key not in buffer.dropped and (key in buffer.v2v or key[3] >= self.first_step)]
             if any(key not in buffer.v2v for key in due):
                 return False
             self._run_agents(k, ours, states, radar, due)
@@ -212,7 +235,7 @@ class CavFleetNode(Node):
             inbox[key[0]].append(self.buffer.v2v.pop(key))
         row = {vid: i for i, vid in enumerate(states.id)}
         block = {vid: i for i, vid in enumerate(radar.cav_id)}
-        commands = CavCommands(step=k)
+        commands = CavCommands(step=k, host=self.get_fully_qualified_name())
         invitations, responses = GameInvitations(step=k), GameResponses(step=k)
         decisions = GameDecisions(step=k)
         commands.header.stamp = invitations.header.stamp = responses.header.stamp = decisions.header.stamp = \
@@ -298,13 +321,18 @@ def _main(argv: list[str] | None, prog: str, description: str) -> None:
     try:
         while rclpy.ok() and not fleet.done:
             executor.spin_once(timeout_sec=0.1)
-        if fleet.exit_reason:
-            fleet.get_logger().info(f"exiting: {fleet.exit_reason}")
+        reason = f"exiting: {fleet.exit_reason}; {fleet.buffer.malformed} malformed V2V entries dropped"
+        if fleet.bridge_lost:
+            fleet.get_logger().error(reason)
+        elif fleet.exit_reason:
+            fleet.get_logger().info(reason)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:
         fleet.destroy_node()
         rclpy.try_shutdown()
+    if fleet.bridge_lost:
+        sys.exit(1)
 
 
 def fleet_main(args: list[str] | None = None) -> None:

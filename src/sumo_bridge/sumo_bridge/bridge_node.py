@@ -3,8 +3,10 @@
 Lockstep (pattern of carla-ros-bridge's synchronous mode): step k's states, radar and
 StepInfo go out with step id k; the node waits until every active CAV's command for step k
 has arrived on /cav_commands, applies them and steps SUMO. A CAV whose command is missing
-when ``bridge.command_timeout`` (wall clock) expires is handed to SUMO's driver for that step
-with a warning naming it; the run never hangs. Parameters: the scenario tree under
+when ``bridge.command_timeout`` (wall clock) expires becomes an *orphan*: SUMO's driver model
+drives it and the bridge stops waiting for it, so a dead or stalled host costs one timeout,
+not one per step, and the run never hangs. Any command for an orphan (a restarted host
+catching up) makes the bridge wait for it again. Parameters: the scenario tree under
 ``scenario.*`` (see :mod:`sumo_bridge.scenario`), ``output_dir``, and ``agent_hosts``: the
 number of agent processes whose /step subscription and /cav_commands publisher must be
 discovered before step 0 is published (``startup_timeout`` bounds that wait).
@@ -99,7 +101,8 @@ def commands_from(msg: CavCommands) -> tuple[list[Command], list[tuple[str, str,
     """Commands and V2V declarations of one CavCommands batch (ragged arrays are cut short)."""
     n = min(len(msg.vehicle_id), len(msg.acceleration), len(msg.target_lane), len(msg.role))
     commands = [Command(msg.step, msg.vehicle_id[i], float(msg.acceleration[i]),
-                        None if msg.target_lane[i] == NO_LANE_CHANGE else int(msg.target_lane[i]), int(msg.role[i]))
+                        None if msg.target_lane[i] == NO_LANE_CHANGE else int(msg.target_lane[i]), int(msg.role[i]),
+                        msg.host)
                 for i in range(n)]
     m = min(len(msg.v2v_sender), len(msg.v2v_recipient), len(msg.v2v_kind))
     declared = [(msg.v2v_sender[i], msg.v2v_recipient[i], int(msg.v2v_kind[i])) for i in range(m)]
@@ -138,6 +141,7 @@ class SumoBridgeNode(Node):
         self._commands: list[Command] = []     # everything received for the current step
         self._answered: set[str] = set()        # CAVs with a command for the current step
         self._declared: list[tuple[str, str, int]] = []
+        self.orphans: set[str] = set()           # CAVs whose host missed a deadline; not waited for
         self._deadline = 0.0
         self._wall_start = time.monotonic()
         has_cavs = any(d.is_cav for d in self.core.departures)
@@ -169,11 +173,15 @@ class SumoBridgeNode(Node):
         # stale or foreign commands go to the core too, which rejects and counts them
         self._commands.extend(commands)
         self._answered.update(c.vehicle_id for c in commands if c.step == current)
+        returning = self.orphans.intersection(c.vehicle_id for c in commands)
+        if returning:
+            self.orphans -= returning
+            self.get_logger().info(f"step {current}: commands for {sorted(returning)} again; waiting for them")
         if self._complete() and self._paced():
             self._advance()
 
     def _complete(self) -> bool:
-        return self._answered.issuperset(self.core.current.active_cavs)
+        return all(v in self._answered or v in self.orphans for v in self.core.current.active_cavs)
 
     def _paced(self) -> bool:
         if not self.scenario.bridge.realtime:
@@ -209,16 +217,21 @@ class SumoBridgeNode(Node):
             if self._paced():
                 self._advance()
         elif time.monotonic() >= self._deadline:
-            missing = [v for v in self.core.current.active_cavs if v not in self._answered]
-            self.get_logger().warning(f"step {self.core.current.step}: no command from {missing} within "
-                                      f"{self.scenario.bridge.command_timeout} s; SUMO drives them this step")
+            missing = [v for v in self.core.current.active_cavs if v not in self._answered and v not in self.orphans]
+            self.orphans.update(missing)
+            self.get_logger().warning(f"step {self.core.current.step}: no command for {missing} within "
+                                      f"{self.scenario.bridge.command_timeout} s; SUMO drives them until their "
+                                      f"host answers again")
             self._advance()
 
     def _advance(self) -> None:
         outcome = self.core.advance(self._commands, self._declared)
-        for vehicle_id, reason in outcome.rejected:
-            self.get_logger().warning(f"step {self.core.current.step - 1}: rejected command for {vehicle_id}: {reason}")
+        if outcome.rejected:
+            vehicle_id, reason = outcome.rejected[0]
+            self.get_logger().warning(f"step {self.core.current.step - 1}: rejected {len(outcome.rejected)} "
+                                      f"command(s), e.g. for {vehicle_id}: {reason}", throttle_duration_sec=1.0)
         self._commands, self._answered, self._declared = [], set(), []
+        self.orphans.intersection_update(self.core.current.active_cavs)
         self._publish_step()  # the final step's states too: recorders see the run to its end
         if self.core.finished:
             self._finish()
@@ -238,7 +251,7 @@ class SumoBridgeNode(Node):
         data = self.core.current
         msg = RunStatus(step=data.step, vehicles_in_network=len(data.ids),
                         cavs_controlled=int(data.controlled.sum()), collisions=c.collisions,
-                        fallback_steps=c.fallback_steps, rejected_commands=c.rejected_commands,
+                        fallback_steps=c.fallback_steps, orphaned_cavs=len(self.orphans), rejected_commands=c.rejected_commands,
                         clamped_commands=c.clamped_commands, finished=finished)
         msg.header.stamp = stamp(data.time)
         return msg

@@ -40,6 +40,7 @@ class Command:
     acceleration: float         # m/s^2
     target_lane: int | None     # logical lane, or None
     role: int = 0               # CavCommands.ROLE_*, for the live view
+    host: str = ""              # the agent host that sent it (CavCommands.host)
 
 
 @dataclass
@@ -126,6 +127,7 @@ class BridgeCore:
         self.finished = False
         self.truncated = False
         self._controlled: set[str] = set()
+        self._lease: dict[str, str] = {}  # CAV -> the host whose command drove it in the last step
         self._braking_hard: set[str] = set()
         self._seen_collisions: set[tuple[str, str]] = set()
         self._samples: dict[str, VehicleSample] = {}
@@ -142,6 +144,9 @@ class BridgeCore:
             return f"CAV {command.vehicle_id!r} is not in the network"
         if not math.isfinite(command.acceleration):
             return f"non-finite acceleration {command.acceleration}"
+        holder = self._lease.get(command.vehicle_id)
+        if holder is not None and holder != command.host:
+            return f"CAV {command.vehicle_id!r} is driven by host {holder!r}, not {command.host!r}"
         return None
 
     def advance(self, commands: list[Command], declared_v2v: list[tuple[str, str, int]] = ()) -> StepOutcome:
@@ -157,6 +162,7 @@ class BridgeCore:
                 self.counters.rejected_commands += 1
                 continue
             accepted[command.vehicle_id] = command
+            self._lease[command.vehicle_id] = command.host
         for vehicle_id in self.current.active_cavs:
             command = accepted.get(vehicle_id)
             if command is None:
@@ -201,6 +207,7 @@ class BridgeCore:
 
     def _fall_back(self, vehicle_id: str) -> None:
         self.counters.fallback_steps += 1
+        self._lease.pop(vehicle_id, None)  # a silent host loses its CAV: any host may pick it up
         if vehicle_id in self._controlled:
             self.sim.release_control(vehicle_id)
             self._controlled.discard(vehicle_id)
@@ -220,6 +227,8 @@ class BridgeCore:
         c.teleports += len(counts.teleported)
         c.cav_teleports += sum(v in self._cav_ids for v in counts.teleported)
         self._controlled.difference_update(counts.arrived)
+        for vehicle_id in counts.arrived:
+            self._lease.pop(vehicle_id, None)
         self._samples = self.sim.vehicles()
         step = self.current.step + 1
         cavs_present = {vid for vid in self._samples if vid in self._cav_ids}
