@@ -17,13 +17,16 @@ from sumo_bridge.bridge_node import SumoBridgeNode
 from sumo_bridge.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_RUN_STATUS, TOPIC_STEP
 
 
+ACTIVE = "<an active CAV>"  # placeholder in a bad batch: replaced by the first active CAV of the step
+
+
 class ConstantClient(Node):
     """Answers every step with one acceleration for every active CAV (or stays silent)."""
 
     def __init__(self, context, acceleration: float) -> None:
         super().__init__("constant_client", context=context)
         self.acceleration = acceleration
-        self.silent_after_step: int | None = None
+        self.silent_steps: range = range(0)
         self.bad_batches: list[CavCommands] = []
         self.steps: list[StepInfo] = []
         self.cav_states: dict[int, VehicleStates] = {}
@@ -36,13 +39,15 @@ class ConstantClient(Node):
 
     def _on_step(self, msg: StepInfo) -> None:
         self.steps.append(msg)
-        for bad in self.bad_batches:
-            bad.step = msg.step if bad.step == 0 else bad.step
-            self._pub.publish(bad)
-        self.bad_batches = []
-        if not msg.active_cavs or (self.silent_after_step is not None and msg.step > self.silent_after_step):
+        if msg.active_cavs:
+            for bad in self.bad_batches:
+                bad.step = msg.step if bad.step == 0 else bad.step
+                bad.vehicle_id = [msg.active_cavs[0] if v == ACTIVE else v for v in bad.vehicle_id]
+                self._pub.publish(bad)
+            self.bad_batches = []
+        if not msg.active_cavs or msg.step in self.silent_steps:
             return
-        out = CavCommands(step=msg.step)
+        out = CavCommands(step=msg.step, host=self.get_fully_qualified_name())
         out.vehicle_id = list(msg.active_cavs)
         out.acceleration = [self.acceleration] * len(msg.active_cavs)
         out.target_lane = [CavCommands.NO_LANE_CHANGE] * len(msg.active_cavs)
@@ -112,28 +117,51 @@ def test_braking_command_slows_cavs_against_sumo(graph):
     assert all(c for vid, c in zip(after.id, after.controlled) if vid in before.id)
 
 
-def test_timeout_hands_silent_cavs_to_sumo(graph):
-    bridge, client, executor = graph(**{"scenario.bridge.command_timeout": 0.05})
-    client.silent_after_step = 60
-    assert spin_until(executor, lambda: bridge.core.current.step >= 120, timeout_sec=60)
-    counters = bridge.core.counters
-    assert counters.fallback_steps > 0
-    states = client.cav_states[max(client.cav_states)]
+def test_silent_cavs_become_orphans_and_return_when_their_host_answers(graph):
+    # a 3 s timeout: if the bridge waited for the orphans at every one of the 40 silent steps,
+    # the run could not reach step 200 within the 60 s bound
+    bridge, client, executor = graph(**{"scenario.bridge.command_timeout": 3.0})
+    client.silent_steps = range(60, 100)
+    def received(step: int) -> bool:
+        return step in client.cav_states and any(s.step == step for s in client.status)
+
+    assert spin_until(executor, lambda: received(90), timeout_sec=60)
+    states = client.cav_states[90]
     assert states.id and not any(states.controlled)  # SUMO drives them now
+    active_at_90 = next(len(s.active_cavs) for s in client.steps if s.step == 90)
+    assert [s.orphaned_cavs for s in client.status if s.step == 90] == [active_at_90]
+    assert spin_until(executor, lambda: received(200), timeout_sec=60)
+    assert not bridge.orphans
+    assert [s.orphaned_cavs for s in client.status if s.step == 200] == [0]
+    states = client.cav_states[200]
+    entered_late = set(client.steps[-1].entered)
+    assert all(c for vid, c in zip(states.id, states.controlled) if vid not in entered_late)
+    # every active CAV fell back at the 40 silent steps, and at the few steps after them whose
+    # commands arrived late (rejected as stale) while the bridge was not waiting for it
+    active = {s.step: len(s.active_cavs) for s in client.steps}
+    counters = bridge.core.counters
+    assert counters.fallback_steps == sum(active[k] for k in client.silent_steps) + counters.rejected_commands
 
 
 def test_bad_commands_are_rejected_and_counted(graph):
     bridge, client, executor = graph()
-    assert spin_until(executor, lambda: bool(bridge.core.current.active_cavs), timeout_sec=30)
+    # the oldest CAV has been driven by the client for a while: it holds the lease
+    assert spin_until(executor, lambda: bridge.core.counters.controlled_steps > 20, timeout_sec=30)
     nan = CavCommands(vehicle_id=["main.1"], acceleration=[math.nan], target_lane=[CavCommands.NO_LANE_CHANGE],
+                      role=[0])
+    inf = CavCommands(vehicle_id=[ACTIVE], acceleration=[-math.inf], target_lane=[CavCommands.NO_LANE_CHANGE],
                       role=[0])
     unknown = CavCommands(vehicle_id=["nobody"], acceleration=[1.0], target_lane=[CavCommands.NO_LANE_CHANGE],
                           role=[0])
     stale = CavCommands(step=1, vehicle_id=["main.1"], acceleration=[1.0],
                         target_lane=[CavCommands.NO_LANE_CHANGE], role=[0])
-    client.bad_batches = [nan, unknown, stale]
-    assert spin_until(executor, lambda: bridge.core.counters.rejected_commands >= 3, timeout_sec=30)
-    assert bridge.core.counters.rejected_commands == 3
+    foreign = CavCommands(host="/intruder", vehicle_id=[ACTIVE], acceleration=[3.0],
+                          target_lane=[CavCommands.NO_LANE_CHANGE], role=[0])
+    client.bad_batches = [nan, inf, unknown, stale, foreign]
+    assert spin_until(executor, lambda: bridge.core.counters.rejected_commands >= 5, timeout_sec=30)
+    spin_until(executor, lambda: False, timeout_sec=0.5)  # more steps: nothing else is rejected
+    assert bridge.core.counters.rejected_commands == 5
+    assert bridge.core.counters.fallback_steps == 0  # the intruder's command displaced nothing
     assert bridge.core.counters.collisions == 0
 
 

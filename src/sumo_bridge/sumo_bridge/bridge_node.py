@@ -172,7 +172,8 @@ class SumoBridgeNode(Node):
             self._declared.extend(declared)
         # stale or foreign commands go to the core too, which rejects and counts them
         self._commands.extend(commands)
-        self._answered.update(c.vehicle_id for c in commands if c.step == current)
+        # only a valid command answers for its CAV: a bad one must not make the bridge stop waiting
+        self._answered.update(c.vehicle_id for c in commands if self.core.check(c) is None)
         returning = self.orphans.intersection(c.vehicle_id for c in commands)
         if returning:
             self.orphans -= returning
