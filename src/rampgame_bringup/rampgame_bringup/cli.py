@@ -39,7 +39,7 @@ def _spec_from(args: argparse.Namespace, demand: float, penetration: float, seed
 
 def _run(args: argparse.Namespace) -> int:
     spec = _spec_from(args, args.demand, args.penetration, args.seed, args.out)
-    spec.scenario()  # validate before anything is written
+    spec.validate()  # before anything is written
     metrics = run_direct_mode(spec) if spec.mode == "direct" else run_ros_mode(spec, launch_script())
     print(f"ramp {metrics['ramp']['avg_speed_mps']:.2f} m/s, mainline {metrics['mainline']['avg_speed_mps']:.2f} m/s, "
           f"collisions {metrics['collisions']}, sim {metrics['sim_time_s']:.0f} s in {metrics['wall_time_s']:.0f} s "
@@ -66,9 +66,9 @@ def _sweep(args: argparse.Namespace) -> int:
     from rampgame_bringup.sweep import SweepSpec, run_sweep
 
     for demand in args.demands:
-        RunSpec(demand=demand, penetration=0.0, seed=1, out=args.out, duration=args.duration).scenario()
+        _spec_from(args, demand, 0.0, 1, args.out).validate()
     for penetration in args.penetrations:
-        RunSpec(demand=1400.0, penetration=penetration, seed=1, out=args.out).scenario()
+        _spec_from(args, args.demands[0] if args.demands else 1400.0, penetration, 1, args.out).validate()
     if args.jobs < 1:
         raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
     extra = []

@@ -18,9 +18,10 @@ import yaml
 from rampgame_bringup.direct import DirectAgents, run_direct
 from rampgame_bringup.metrics import MetricsCollector, tripinfo_summary
 from rampgame_bringup.moves import MovesModel
-from rampgame_cav.strategy import StrategyConfig
+from rampgame_cav.strategy import StrategyConfig, strategy_factory
 from sumo_bridge.core import BridgeCore, StepData
 from sumo_bridge.config_tree import flatten
+from sumo_bridge.frame import build_frame
 from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.simulation import sumo_version
 
@@ -53,6 +54,26 @@ class RunSpec:
     def strategy_parameters(self) -> StrategyConfig:
         """The strategy's parameters (YAML file or defaults)."""
         return StrategyConfig.from_yaml(self.strategy_config) if self.strategy_config else StrategyConfig()
+
+    def validate(self) -> None:
+        """Check every input before anything is written; ``ValueError`` names the offending one."""
+        scenario = self.scenario()
+        source = scenario.network
+        if source.net_file:
+            build_frame(Path(source.net_file), source.routes())
+        self.strategy_parameters()
+        strategy_factory(self.strategy)
+        if self.mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
+        if self.fleets < 1:
+            raise ValueError(f"fleets must be >= 1, got {self.fleets}")
+        if self.bag is not None:
+            if self.mode != "ros":
+                raise ValueError("--bag records the DDS graph: it needs --mode ros")
+            if self.bag.exists():
+                raise ValueError(f"--bag {self.bag} exists already: a bag is never overwritten")
+            if not self.bag.parent.is_dir() or not os.access(self.bag.parent, os.W_OK):
+                raise ValueError(f"--bag {self.bag}: its folder {self.bag.parent} is missing or not writable")
 
 
 def software_versions() -> dict[str, str]:

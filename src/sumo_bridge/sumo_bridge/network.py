@@ -54,6 +54,10 @@ class NetworkGeometry:
                 raise ValueError(f"{name} must be a positive finite number, got {value}")
         if self.merge_zone_length < 20.0:
             raise ValueError(f"merge_zone_length must be >= 20 m, got {self.merge_zone_length}")
+        road = self.mainline_upstream_length + self.downstream_length
+        if self.merge_zone_length >= road:
+            raise ValueError(f"merge_zone_length ({self.merge_zone_length} m) must be shorter than the mainline "
+                             f"road around it (mainline_upstream_length + downstream_length = {road} m)")
         if self.ramp_length <= RAMP_LATERAL_OFFSET_M * 2:
             raise ValueError(f"ramp_length must be > {2 * RAMP_LATERAL_OFFSET_M} m, got {self.ramp_length}")
 

@@ -1,0 +1,75 @@
+"""Bad input to the command line: exit code 2, a message naming the field and its allowed range,
+and nothing written (the output folder is not even created)."""
+
+from __future__ import annotations
+
+import re
+from pathlib import Path
+
+import pytest
+
+from rampgame_bringup.cli import main
+
+RUN = ["run", "--mode", "direct", "--duration", "10"]
+
+
+def _config(tmp_path: Path, text: str) -> str:
+    path = tmp_path / "scenario.yaml"
+    path.write_text(text)
+    return str(path)
+
+
+CASES = {
+    "unknown key": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5",
+                               "--config", _config(d, "demand:\n  flow: 1400\n")],
+                    r"unknown key\(s\) \['flow'\] in scenario.demand"),
+    "negative demand": (lambda d: [*RUN, "--demand", "-5", "--penetration", "0.5"],
+                        r"flow_veh_per_h must be .*got -5"),
+    "penetration above 1": (lambda d: [*RUN, "--demand", "1400", "--penetration", "1.5"],
+                            r"penetration must lie in \[0, 1\], got 1.5"),
+    "penetration below 0": (lambda d: ["sweep", "--mode", "direct", "--penetrations", "0,-0.1",
+                                       "--duration", "10"], r"penetration must lie in \[0, 1\], got -0.1"),
+    "merging zone longer than the road": (
+        lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--config",
+                   _config(d, "network:\n  geometry:\n    merge_zone_length: 700\n")],
+        r"merge_zone_length \(700.0 m\) must be shorter than the mainline road .* = 580.0 m"),
+    "missing network file": (
+        lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--config",
+                   _config(d, f"network:\n  net_file: {d / 'nope.net.xml'}\n")], r"network file .* does not exist"),
+    "malformed network file": (
+        lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--config",
+                   _config(d, f"network:\n  net_file: {_write(d / 'bad.net.xml', '<net><edge id=')}\n")],
+        r"cannot read network file"),
+    "malformed scenario YAML": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5",
+                                           "--config", _config(d, "demand: [1, 2\n")], r"malformed scenario file"),
+    "unknown strategy": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--strategy", "nope"],
+                         r"unknown strategy 'nope'"),
+    "bag folder missing": (lambda d: ["run", "--demand", "1400", "--penetration", "0.5", "--bag",
+                                      str(d / "no" / "such" / "bag")], r"--bag .* is missing or not writable"),
+    "bag exists": (lambda d: ["run", "--demand", "1400", "--penetration", "0.5", "--bag", str(d)],
+                   r"exists already"),
+    "bag in direct mode": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--bag",
+                                      str(d / "bag")], r"needs --mode ros"),
+    "unreadable bag": (lambda d: ["analyze", str(d / "nothing_here")], r"not a readable rosbag2 folder"),
+}
+
+
+def _write(path: Path, text: str) -> Path:
+    path.write_text(text)
+    return path
+
+
+@pytest.mark.parametrize("case", sorted(CASES))
+def test_bad_input_exits_2_names_the_field_and_writes_nothing(case, tmp_path, capsys):
+    make_args, message = CASES[case]
+    inputs = tmp_path / "inputs"
+    inputs.mkdir()
+    out = tmp_path / "out"
+    args = make_args(inputs)
+    if args[0] in ("run", "sweep"):
+        args += ["--out", str(out)]
+    assert main(args) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("rampgame: ")
+    assert re.search(message, err), err
+    assert not out.exists()
