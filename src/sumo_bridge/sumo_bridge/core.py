@@ -191,7 +191,9 @@ class BridgeCore:
         if command.vehicle_id not in self._controlled:
             self.sim.take_control(command.vehicle_id)
             self._controlled.add(command.vehicle_id)
-        self.sim.command(command.vehicle_id, sample.speed, clamped, lane_index)
+        # the acceleration held for one step, within the vehicle's speed range (speed mode 0 does not cap it)
+        end_speed = min(vehicles.max_speed, max(0.0, sample.speed + clamped * self.scenario.bridge.step_length))
+        self.sim.command(command.vehicle_id, end_speed, lane_index)
         self.counters.controlled_steps += 1
         if self.scenario.bridge.gui:
             self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[0]))

@@ -166,9 +166,9 @@ class SumoSimulation:
         self._api.vehicle.setSpeedMode(vehicle_id, DEFAULT_SPEED_MODE)
         self._api.vehicle.setLaneChangeMode(vehicle_id, DEFAULT_LANE_CHANGE_MODE)
 
-    def command(self, vehicle_id: str, speed_now: float, acceleration: float, lane_index: int | None) -> None:
-        """Hold ``acceleration`` for exactly the next step (as its end speed), change lanes if asked."""
-        self._api.vehicle.setSpeed(vehicle_id, max(0.0, speed_now + acceleration * self.options.step_length))
+    def command(self, vehicle_id: str, end_speed: float, lane_index: int | None) -> None:
+        """Reach ``end_speed`` at the end of the next step (speed mode 0: exactly), change lanes if asked."""
+        self._api.vehicle.setSpeed(vehicle_id, end_speed)
         if lane_index is not None:
             self._api.vehicle.changeLane(vehicle_id, lane_index, self.options.step_length)
 
