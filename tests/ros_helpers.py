@@ -7,6 +7,13 @@ from collections.abc import Callable
 
 from rclpy.executors import Executor
 
+from conftest import REPO
+
+
+def installed_executable(package: str, name: str) -> str:
+    """An installed executable of the workspace (what ``ros2 run package name`` would start)."""
+    return str(REPO / "ros_ws" / "install" / package / "lib" / package / name)
+
 
 def spin_until(executor: Executor, done: Callable[[], bool], timeout_sec: float = 10.0) -> bool:
     """Spin ``executor`` until ``done()`` holds or ``timeout_sec`` of wall time pass."""

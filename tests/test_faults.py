@@ -21,22 +21,15 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from conftest import REPO
 from rampgame_bringup.analysis import metrics_from_bag
 from rampgame_bringup.runner import RunSpec, ros_parameter_file
 from rampgame_cav.fleet_node import CavFleetNode
-from ros_helpers import spin_until
+from ros_helpers import installed_executable as executable, spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
 from sumo_bridge.config_tree import flatten
 from sumo_bridge.protocol import STEP_QOS, TOPIC_RUN_STATUS, TOPIC_STEP
 from sumo_bridge.scenario import ScenarioConfig
 
-INSTALL = REPO / "ros_ws" / "install"
-
-
-def executable(package: str, name: str) -> str:
-    """An installed executable of the workspace (what ``ros2 run`` would start)."""
-    return str(INSTALL / package / "lib" / package / name)
 
 
 class Watcher(Node):
