@@ -3,14 +3,15 @@
 from __future__ import annotations
 
 import csv
+import os
 import subprocess
 
 from conftest import REPO
 
 
-def _sweep(*args: str) -> subprocess.CompletedProcess:
+def _sweep(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
     return subprocess.run(["python", "-m", "rampgame_bringup.cli", "sweep", *args], capture_output=True, text=True,
-                          timeout=900, cwd=REPO)
+                          timeout=900, cwd=REPO, env=env)
 
 
 def test_small_grid_report_and_skip(tmp_path):
@@ -33,17 +34,17 @@ def test_small_grid_report_and_skip(tmp_path):
     assert [p.stat().st_mtime_ns for p in logs] == stamps, "finished runs were run again"
 
 
-def test_failing_runs_are_reported_and_do_not_stop_the_sweep(tmp_path):
-    broken = tmp_path / "broken.yaml"
-    broken.write_text(f"network:\n  net_file: {tmp_path / 'missing.net.xml'}\n")
+def test_a_crashing_scenario_is_reported_and_the_sweep_goes_on(tmp_path):
+    # the strategy crashes at its first decision: the runs with CAVs fail, the all-legacy run does not
     out = tmp_path / "sweep"
+    env = {**os.environ, "PYTHONPATH": f"{REPO / 'tests'}{os.pathsep}{os.environ.get('PYTHONPATH', '')}"}
     result = _sweep("--demands", "1400", "--penetrations", "0,0.3", "--duration", "10", "--mode", "direct",
-                    "--jobs", "2", "--config", str(broken), "--out", str(out))
+                    "--jobs", "2", "--strategy", "crashing_strategy:CrashingStrategy", "--out", str(out), env=env)
     assert result.returncode == 1
-    rows = list(csv.DictReader(open(out / "results.csv")))
-    assert len(rows) == 2 and all(r["status"].startswith("failed") for r in rows)
+    rows = {r["penetration"]: r for r in csv.DictReader(open(out / "results.csv"))}
+    assert rows["0.0"]["status"] == "ok" and rows["0.3"]["status"].startswith("failed")
     assert "run failed, log:" in result.stderr
-    assert "does not exist" in (out / "runs" / "d1400_p0_s1" / "run.log").read_text()
+    assert "deliberate crash of a user strategy" in (out / "runs" / "d1400_p0.3_s1" / "run.log").read_text()
     assert "failed" in (out / "report.md").read_text()
 
 
@@ -52,3 +53,24 @@ def test_bad_input_is_exit_code_2_and_writes_nothing(tmp_path):
     result = _sweep("--penetrations", "0,1.5", "--out", str(out))
     assert result.returncode == 2 and "penetration" in result.stderr
     assert not out.exists()
+
+
+def test_safety_table_gains_against_the_grid_baseline(tmp_path):
+    from rampgame_bringup.safety import safety_report
+    from rampgame_bringup.sweep import CSV_COLUMNS, write_csv
+
+    def row(p, ramp, mainline, **extra):
+        values = {c: 0 for c in CSV_COLUMNS}
+        values.update({"demand": 3400.0, "penetration": p, "seed": 1, "status": "ok", "ramp_avg_speed_mps": ramp,
+                       "mainline_avg_speed_mps": mainline, "min_ttc_s": 2.5, "emergency_brakes": 4, **extra})
+        return values
+
+    for name, rows in {"grid": [row(0.0, 10.0, 15.0), row(1.0, 20.0, 18.0, emergency_brakes=2)],
+                       "degraded": [row(1.0, 15.0, 16.5, min_ttc_s=1.25),
+                                    {"demand": 3400.0, "penetration": 1.0, "seed": 2, "status": "failed (1)"}]}.items():
+        (tmp_path / name).mkdir()
+        write_csv(tmp_path / name / "results.csv", rows)
+    table = safety_report(tmp_path)
+    assert "| grid | 3400 | 100 % | 1 (0) | 0 (0) | 0 (0) | 2.50 | 2.0, 2 (0) | +100.0 % | +20.0 % |" in table
+    assert "| degraded | 3400 | 100 % | 2 (1) | 0 (0) | 0 (0) | 1.25 | 4.0, 4 (0) | +50.0 % | +10.0 % |" in table
+    assert "4 runs, 1 failed, 0 collisions, 0 teleports." in table

@@ -103,6 +103,15 @@ def _analyze(args: argparse.Namespace) -> int:
     return 0
 
 
+def _safety(args: argparse.Namespace) -> int:
+    from rampgame_bringup.safety import safety_report
+
+    report = safety_report(args.dir)
+    (args.dir / "safety.md").write_text(report)
+    print(report)
+    return 0
+
+
 def _smoke(args: argparse.Namespace) -> int:
     from rampgame_bringup.smoke import run_smoke
 
@@ -143,6 +152,10 @@ def build_parser() -> argparse.ArgumentParser:
     analyze = sub.add_parser("analyze", help="per-class metrics recomputed from a recorded bag alone")
     analyze.add_argument("bag", type=Path)
     analyze.set_defaults(handler=_analyze)
+
+    safety = sub.add_parser("safety", help="one safety table over the campaign sweeps in DIR (scripts/stress.sh)")
+    safety.add_argument("dir", type=Path)
+    safety.set_defaults(handler=_safety)
 
     smoke = sub.add_parser("smoke", help="a short all-legacy SUMO scenario (checks the stack)")
     smoke.add_argument("--flow", type=float, default=1400.0, help="demand, veh/h (default 1400)")

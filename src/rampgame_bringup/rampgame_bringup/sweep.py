@@ -24,7 +24,7 @@ CSV_COLUMNS = [
     "mainline_fuel_g_per_mile_hbefa", "ramp_travel_time_s", "mainline_travel_time_s",
     "ramp_tripinfo_avg_speed_mps", "mainline_tripinfo_avg_speed_mps", "ramp_stops_per_vehicle",
     "mainline_stops_per_vehicle", "merged", "merged_within_zone", "min_ttc_s", "collisions", "cav_collisions",
-    "teleports", "emergency_brakes", "cav_emergency_brakes", "clamped_commands", "vehicles_inserted", "vehicles_arrived", "fallback_steps",
+    "teleports", "cav_teleports", "emergency_brakes", "cav_emergency_brakes", "clamped_commands", "vehicles_inserted", "vehicles_arrived", "fallback_steps",
     "rejected_commands", "sim_time_s", "wall_time_s", "mode", "run_dir",
 ]
 
@@ -70,6 +70,7 @@ def row_of(metrics: dict, demand: float, penetration: float, seed: int, folder: 
         "merged": metrics["merge"]["merged"], "merged_within_zone": metrics["merge"]["within_zone"],
         "min_ttc_s": metrics["safety"]["min_ttc_s"], "collisions": metrics["collisions"],
         "cav_collisions": metrics["cav_collisions"], "teleports": metrics["teleports"],
+        "cav_teleports": metrics["cav_teleports"],
         "emergency_brakes": metrics["emergency_brakes"], "cav_emergency_brakes": metrics["cav_emergency_brakes"],
         "clamped_commands": metrics["clamped_commands"], "vehicles_inserted": metrics["vehicles_inserted"],
         "vehicles_arrived": metrics["vehicles_arrived"], "fallback_steps": metrics["fallback_steps"],
