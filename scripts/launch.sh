@@ -5,17 +5,21 @@
 # Uses `ros2 run` where the ROS 2 CLI exists, the installed executables otherwise.
 # Ctrl-C (or any child failing) stops every child; exit code: the bridge's.
 #
-#   scripts/launch.sh --params graph_params.yaml --out DIR [--fleets N] [--bag PATH]
+#   scripts/launch.sh --params graph_params.yaml --out DIR [--fleets N] [--bag PATH] [--markers] [--dashboard]
+# --markers adds game_markers (/game_markers, recorded in the bag); --dashboard adds run_dashboard,
+# whose live line goes to this script's standard error.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
-params="" out="" fleets=1 bag=""
+params="" out="" fleets=1 bag="" markers="" dashboard=""
 while [ $# -gt 0 ]; do
   case "$1" in
     --params) params=$2; shift 2 ;;
     --out) out=$2; shift 2 ;;
     --fleets) fleets=$2; shift 2 ;;
     --bag) bag=$2; shift 2 ;;
-    -h|--help) sed -n '2,9p' "$0"; exit 0 ;;
+    --markers) markers=1; shift ;;
+    --dashboard) dashboard=1; shift ;;
+    -h|--help) sed -n '2,11p' "$0"; exit 0 ;;
     *) echo "launch.sh: unknown argument $1" >&2; exit 2 ;;
   esac
 done
@@ -49,6 +53,11 @@ for ((i = 0; i < fleets; i++)); do
   start "fleet$i" rampgame_cav cav_fleet --ros-args --params-file "$params" -r "__node:=cav_fleet_$i" \
     -p "partition_index:=$i"
 done
+[ -n "$markers" ] && start markers rampgame_bringup game_markers --ros-args --params-file "$params"
+if [ -n "$dashboard" ]; then
+  ( rampgame_exec rampgame_bringup run_dashboard --ros-args --params-file "$params" ) >"$out/dashboard.log" &
+  pids+=("$!")
+fi
 start bridge sumo_bridge sumo_bridge --ros-args --params-file "$params" -p "observers:=1"
 bridge_pid=${pids[-1]}
 

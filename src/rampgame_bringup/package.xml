@@ -11,6 +11,8 @@
   <exec_depend>sumo_bridge</exec_depend>
   <exec_depend>rampgame_msgs</exec_depend>
   <exec_depend>rclpy</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

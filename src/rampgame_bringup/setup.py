@@ -25,6 +25,9 @@ setup(
         "console_scripts": [
             "rampgame = rampgame_bringup.cli:main",
             "run_recorder = rampgame_bringup.recorder_node:main",
+            "teleop = rampgame_bringup.teleop_node:main",
+            "game_markers = rampgame_bringup.markers_node:main",
+            "run_dashboard = rampgame_bringup.dashboard:main",
         ],
     },
 )

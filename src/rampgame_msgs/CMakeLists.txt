@@ -7,6 +7,7 @@ find_package(std_msgs REQUIRED)
 
 rosidl_generate_interfaces(${PROJECT_NAME}
   "msg/CavCommands.msg"
+  "msg/DriverInput.msg"
   "msg/GameDecision.msg"
   "msg/GameDecisions.msg"
   "msg/GameInvitations.msg"

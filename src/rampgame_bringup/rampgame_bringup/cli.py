@@ -21,6 +21,15 @@ def launch_script() -> Path:
     return Path(repo) / "scripts" / "launch.sh"
 
 
+def executable(package: str, name: str) -> list[str]:
+    """The command of an installed executable: ``ros2 run`` where the CLI exists, else the installed file."""
+    import shutil
+
+    if shutil.which("ros2"):
+        return ["ros2", "run", package, name]
+    return [str(launch_script().parents[1] / "ros_ws" / "install" / package / "lib" / package / name)]
+
+
 def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--mode", choices=MODES, default="ros", help="ros: the DDS graph as processes; "
                         "direct: bridge core and agents in this process (default ros)")
@@ -29,12 +38,15 @@ def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--strategy", default="game_theory", help="strategy name or package.module:Class")
     parser.add_argument("--strategy-config", type=Path, help="strategy parameter YAML")
     parser.add_argument("--fleets", type=int, default=1, help="cav_fleet processes in ros mode (default 1)")
+    parser.add_argument("--markers", action="store_true", help="ros mode: publish the game as MarkerArray on "
+                        "/game_markers (recorded in the bag)")
 
 
 def _spec_from(args: argparse.Namespace, demand: float, penetration: float, seed: int, out: Path) -> RunSpec:
     return RunSpec(demand=demand, penetration=penetration, seed=seed, out=out, duration=args.duration,
                    mode=args.mode, config=args.config, strategy=args.strategy,
-                   strategy_config=args.strategy_config, bag=getattr(args, "bag", None), fleets=args.fleets)
+                   strategy_config=args.strategy_config, bag=getattr(args, "bag", None), fleets=args.fleets,
+                   markers=args.markers, dashboard=getattr(args, "dashboard", False))
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -76,7 +88,7 @@ def _sweep(args: argparse.Namespace) -> int:
         extra += ["--config", str(args.config)]
     if args.strategy_config:
         extra += ["--strategy-config", str(args.strategy_config)]
-    extra += ["--strategy", args.strategy, "--fleets", str(args.fleets)]
+    extra += ["--strategy", args.strategy, "--fleets", str(args.fleets), *["--markers"] * args.markers]
     spec = SweepSpec(args.demands, args.penetrations, args.seeds, args.out, args.jobs, args.mode, args.duration,
                      args.force, tuple(extra))
     rows = run_sweep(spec)
@@ -100,6 +112,20 @@ def _analyze(args: argparse.Namespace) -> int:
     from rampgame_bringup.analysis import metrics_from_bag
 
     print(json.dumps(metrics_from_bag(args.bag), indent=2, sort_keys=True))
+    return 0
+
+
+def _drive(args: argparse.Namespace) -> int:
+    from rampgame_bringup.drive import run_drive
+
+    spec = RunSpec(demand=args.demand, penetration=args.penetration, seed=args.seed, out=args.out,
+                   duration=args.duration, mode="ros", config=args.config, dashboard=False)
+    metrics = run_drive(spec, launch_script(), executable("rampgame_bringup", "teleop"), args.vehicle,
+                        gui=not args.no_gui)
+    if metrics is None:
+        return 130
+    print(f"{metrics['human_vehicle']} driven for {metrics['human_steps']} steps; collisions {metrics['collisions']}"
+          f" -> {args.out / 'metrics.json'}, bag {args.out / 'bag'}")
     return 0
 
 
@@ -131,6 +157,8 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--penetration", type=float, required=True, help="CAV share in [0, 1]")
     run.add_argument("--seed", type=int, default=1)
     run.add_argument("--bag", type=Path, help="record every topic to this MCAP rosbag2 (ros mode)")
+    run.add_argument("--dashboard", action="store_true", help="ros mode: a live line (sim time, real-time "
+                     "factor, vehicles, CAVs controlled, games/s, collisions) on the terminal")
     run.add_argument("--out", type=Path, required=True)
     _add_run_arguments(run)
     run.set_defaults(handler=_run)
@@ -152,6 +180,17 @@ def build_parser() -> argparse.ArgumentParser:
     analyze = sub.add_parser("analyze", help="per-class metrics recomputed from a recorded bag alone")
     analyze.add_argument("bag", type=Path)
     analyze.set_defaults(handler=_analyze)
+
+    drive = sub.add_parser("drive", help="drive one vehicle yourself among the CAVs, in real time, in sumo-gui")
+    drive.add_argument("--vehicle", help="vehicle to drive (default: the first legacy ramp vehicle after 8 s)")
+    drive.add_argument("--demand", type=float, default=2400.0, help="veh/h (default 2400)")
+    drive.add_argument("--penetration", type=float, default=0.7, help="CAV share (default 0.7)")
+    drive.add_argument("--seed", type=int, default=1)
+    drive.add_argument("--duration", type=float, default=120.0, help="demand window, s (default 120)")
+    drive.add_argument("--config", type=Path, help="scenario YAML")
+    drive.add_argument("--no-gui", action="store_true", help="without sumo-gui (e.g. with RViz/Foxglove only)")
+    drive.add_argument("--out", type=Path, default=Path("results/drive"))
+    drive.set_defaults(handler=_drive)
 
     safety = sub.add_parser("safety", help="one safety table over the campaign sweeps in DIR (scripts/stress.sh)")
     safety.add_argument("dir", type=Path)

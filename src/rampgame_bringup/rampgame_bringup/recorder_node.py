@@ -15,13 +15,14 @@ import time
 from pathlib import Path
 
 import rclpy
-from rampgame_msgs.msg import (CavCommands, GameDecisions, GameInvitations, GameResponses, RadarDetections,
-                               RunStatus, ScenarioInfo, StepInfo, VehicleStates)
+from rampgame_msgs.msg import (CavCommands, DriverInput, GameDecisions, GameInvitations, GameResponses,
+                               RadarDetections, RunStatus, ScenarioInfo, StepInfo, VehicleStates)
 from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
+from visualization_msgs.msg import MarkerArray
 
 from rampgame_bringup.bag import BagWriter
 from rampgame_bringup.metrics import MetricsCollector
@@ -40,6 +41,8 @@ RECORDED = {
     p.TOPIC_RESPONSES: (GameResponses, "rampgame_msgs/msg/GameResponses", p.STEP_QOS),
     p.TOPIC_DECISIONS: (GameDecisions, "rampgame_msgs/msg/GameDecisions", p.STEP_QOS),
     p.TOPIC_RUN_STATUS: (RunStatus, "rampgame_msgs/msg/RunStatus", p.STEP_QOS),
+    p.TOPIC_DRIVER_INPUT: (DriverInput, "rampgame_msgs/msg/DriverInput", p.INPUT_QOS),
+    p.TOPIC_MARKERS: (MarkerArray, "visualization_msgs/msg/MarkerArray", p.STEP_QOS),
 }
 
 

@@ -44,6 +44,8 @@ class RunSpec:
     bag: Path | None = None
     fleets: int = 1
     domain_id: int | None = None
+    markers: bool = False       # ros mode: publish /game_markers (and record them in the bag)
+    dashboard: bool = False     # ros mode: the live dashboard line on the terminal
 
     def scenario(self) -> ScenarioConfig:
         """The scenario: the YAML file (or the defaults) with this run's demand, CAV share and seed."""
@@ -65,6 +67,8 @@ class RunSpec:
         strategy_factory(self.strategy)
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
+        if (self.markers or self.dashboard) and self.mode != "ros":
+            raise ValueError("--markers and --dashboard show the DDS graph: they need --mode ros")
         if self.fleets < 1:
             raise ValueError(f"fleets must be >= 1, got {self.fleets}")
         if self.bag is not None:
@@ -108,6 +112,8 @@ def assemble_metrics(spec: RunSpec, scenario: ScenarioConfig, collected: dict, b
         "fallback_steps": bridge_summary["fallback_steps"],
         "rejected_commands": bridge_summary["rejected_commands"],
         "clamped_commands": bridge_summary["clamped_commands"],
+        "human_vehicle": scenario.bridge.human_vehicle,
+        "human_steps": bridge_summary["human_steps"],
         "truncated": bridge_summary["truncated"],
         "sim_time_s": bridge_summary["sim_time_s"],
         "wall_time_s": wall_time,
@@ -179,29 +185,47 @@ def ros_parameter_file(spec: RunSpec, path: Path) -> Path:
     return path
 
 
-def run_ros_mode(spec: RunSpec, launch_script: Path) -> dict:
-    """The graph as separate processes through scripts/launch.sh, then metrics from its outputs."""
+def start_graph(spec: RunSpec, launch_script: Path, log) -> subprocess.Popen:
+    """Start the graph through scripts/launch.sh in a session of its own; its output goes to ``log``."""
     spec.out.mkdir(parents=True, exist_ok=True)
-    scenario = spec.scenario()
     params = ros_parameter_file(spec, spec.out / "graph_params.yaml")
     command = [str(launch_script), "--params", str(params), "--out", str(spec.out), "--fleets", str(spec.fleets)]
     if spec.bag:
         command += ["--bag", str(spec.bag)]
+    command += ["--markers"] * spec.markers + ["--dashboard"] * spec.dashboard
     env = dict(os.environ)
     if spec.domain_id is not None:
         env["ROS_DOMAIN_ID"] = str(spec.domain_id)
+    # with the dashboard, the graph's standard error (the dashboard's line) stays on the terminal
+    return subprocess.Popen(command, stdout=log, stderr=None if spec.dashboard else subprocess.STDOUT, env=env,
+                            start_new_session=True)
+
+
+def stop_graph(process: subprocess.Popen) -> None:
+    """Interrupt the graph (launch.sh stops every process of it) and wait for it."""
+    os.killpg(process.pid, signal.SIGINT)
+    process.wait(timeout=30)
+
+
+def run_ros_mode(spec: RunSpec, launch_script: Path) -> dict:
+    """The graph as separate processes through scripts/launch.sh, then metrics from its outputs."""
     start = time.monotonic()
+    spec.out.mkdir(parents=True, exist_ok=True)
     with open(spec.out / "graph.log", "w") as log:
-        process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env, start_new_session=True)
+        process = start_graph(spec, launch_script, log)
         try:
             code = process.wait()
         except KeyboardInterrupt:
-            os.killpg(process.pid, signal.SIGINT)
-            process.wait(timeout=30)
+            stop_graph(process)
             raise
-    wall = time.monotonic() - start
+    return ros_metrics(spec, code, time.monotonic() - start)
+
+
+def ros_metrics(spec: RunSpec, code: int, wall: float) -> dict:
+    """metrics.json of a finished graph run from the bridge's summary and the recorder's metrics."""
     if code != 0:
         raise RuntimeError(f"the ROS graph exited with {code}; see {spec.out / 'graph.log'}")
+    scenario = spec.scenario()
     summary = json.loads((spec.out / "sumo" / "bridge_summary.json").read_text())
     collected = json.loads((spec.out / "recorder_metrics.json").read_text())
     if collected.get("recorder_missing_steps"):

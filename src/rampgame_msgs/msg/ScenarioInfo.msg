@@ -9,3 +9,4 @@ int8 mainline_lanes             # number of mainline lanes (logical lanes 0..n-1
 float64 speed_limit             # m/s
 float64 step_length             # s
 uint32 seed                     # scenario seed
+string human_vehicle            # the vehicle a person drives through /driver_input, or empty

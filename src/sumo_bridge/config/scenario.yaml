@@ -64,3 +64,4 @@
     scenario.bridge.gui: false
     scenario.bridge.end_time: 0.0
     scenario.bridge.max_time: 7200.0
+    scenario.bridge.human_vehicle: ''

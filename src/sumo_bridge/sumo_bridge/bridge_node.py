@@ -16,12 +16,14 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import sys
 import time
 from pathlib import Path
 
 import rclpy
-from rampgame_msgs.msg import CavCommands, RadarDetections, RunStatus, ScenarioInfo, StepInfo, VehicleStates
+from rampgame_msgs.msg import (CavCommands, DriverInput, RadarDetections, RunStatus, ScenarioInfo, StepInfo,
+                               VehicleStates)
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, SetParametersResult
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
@@ -30,11 +32,11 @@ from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
 
-from sumo_bridge.core import BridgeCore, Command, StepData
+from sumo_bridge.core import BridgeCore, Command, DriverInput as DriverInputRecord, StepData
 from sumo_bridge.parameters import config_mapping_from_parameters, declare_config_parameters
-from sumo_bridge.protocol import (CLOCK_QOS, LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_CLOCK, TOPIC_COMMANDS,
-                                  TOPIC_LEGACY_STATES, TOPIC_RADAR, TOPIC_RUN_STATUS, TOPIC_SCENARIO, TOPIC_STEP,
-                                  stamp)
+from sumo_bridge.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_CLOCK,
+                                  TOPIC_COMMANDS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES, TOPIC_RADAR,
+                                  TOPIC_RUN_STATUS, TOPIC_SCENARIO, TOPIC_STEP, stamp)
 from sumo_bridge.scenario import ScenarioConfig
 
 NO_LANE_CHANGE = CavCommands.NO_LANE_CHANGE
@@ -138,6 +140,8 @@ class SumoBridgeNode(Node):
         self._pub_status = self.create_publisher(RunStatus, TOPIC_RUN_STATUS, STEP_QOS)
         self._pub_scenario = self.create_publisher(ScenarioInfo, TOPIC_SCENARIO, LATCHED_QOS)
         self.create_subscription(CavCommands, TOPIC_COMMANDS, self._on_commands, STEP_QOS)
+        if scenario.bridge.human_vehicle:
+            self.create_subscription(DriverInput, TOPIC_DRIVER_INPUT, self._on_driver_input, INPUT_QOS)
         self._commands: list[Command] = []     # everything received for the current step
         self._answered: set[str] = set()        # CAVs with a command for the current step
         self._declared: list[tuple[str, str, int]] = []
@@ -180,6 +184,14 @@ class SumoBridgeNode(Node):
             self.get_logger().info(f"step {current}: commands for {sorted(returning)} again; waiting for them")
         if self._complete() and self._paced():
             self._advance()
+
+    def _on_driver_input(self, msg: DriverInput) -> None:
+        if msg.vehicle_id != self.core.human_vehicle or not math.isfinite(msg.acceleration) \
+                or msg.lane_change not in (-1, 0, 1):
+            self.get_logger().warning(f"ignored driver input for {msg.vehicle_id!r}: acceleration "
+                                      f"{msg.acceleration}, lane change {msg.lane_change}", throttle_duration_sec=1.0)
+            return
+        self.core.drive_human(DriverInputRecord(float(msg.acceleration), int(msg.lane_change)))
 
     def _complete(self) -> bool:
         return all(v in self._answered or v in self.orphans for v in self.core.current.active_cavs)
@@ -262,7 +274,7 @@ class SumoBridgeNode(Node):
         msg = ScenarioInfo(merge_zone_length=f.merge_zone_length, ramp_entry_s=f.ramp_entry_s,
                            mainline_entry_s=f.mainline_entry_s, exit_s=f.exit_s, mainline_lanes=f.mainline_lanes,
                            speed_limit=f.speed_limit, step_length=self.scenario.bridge.step_length,
-                           seed=self.scenario.demand.seed)
+                           seed=self.scenario.demand.seed, human_vehicle=self.scenario.bridge.human_vehicle)
         msg.header.frame_id = "merge"
         self._pub_scenario.publish(msg)
 

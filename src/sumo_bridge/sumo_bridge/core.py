@@ -10,6 +10,7 @@ over DDS; the direct runner hands it to the agents in-process. Both drive this s
 
 from __future__ import annotations
 
+import dataclasses
 import logging
 import math
 from dataclasses import dataclass, field
@@ -17,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_bridge.demand import CAV_TYPE, ORIGIN_RAMP, Departure, departures, routes_xml
+from sumo_bridge.demand import CAV_TYPE, HUMAN_TYPE, ORIGIN_RAMP, Departure, departures, routes_xml
 from sumo_bridge.frame import MergeFrame, build_frame
 from sumo_bridge.network import build_network
 from sumo_bridge.radar import Radar, RadarReturns
@@ -28,6 +29,7 @@ from sumo_bridge.v2v import Delivery, V2VChannel
 LOG = logging.getLogger("sumo_bridge")
 ROLE_COLORS = {0: (255, 0, 0, 255), 1: (255, 140, 0, 255), 2: (0, 120, 255, 255)}  # free, leader, follower
 FALLBACK_COLOR = (160, 160, 160, 255)
+RADAR_RANGE_COLOR = (0, 200, 255, 40)  # translucent: the road stays visible under it
 EMERGENCY_MARGIN = 0.01  # m/s^2 beyond vehicles.decel before a braking counts as an emergency
 
 
@@ -41,6 +43,14 @@ class Command:
     target_lane: int | None     # logical lane, or None
     role: int = 0               # CavCommands.ROLE_*, for the live view
     host: str = ""              # the agent host that sent it (CavCommands.host)
+
+
+@dataclass(frozen=True, slots=True)
+class DriverInput:
+    """A person's input for the human-driven vehicle (DriverInput.msg)."""
+
+    acceleration: float = 0.0   # m/s^2, held until the next input
+    lane_change: int = 0        # +1 left, -1 right, 0 keep: performed once
 
 
 @dataclass
@@ -60,6 +70,7 @@ class RunCounters:
     clamped_commands: int = 0
     invalid_lane_changes: int = 0
     controlled_steps: int = 0
+    human_steps: int = 0            # steps the human-driven vehicle was driven by its person's input
 
 
 @dataclass(frozen=True)
@@ -110,7 +121,7 @@ class BridgeCore:
         net_file = Path(source.net_file) if source.net_file else build_network(source.geometry, self.work_dir)
         self.routes = source.routes()
         self.frame: MergeFrame = build_frame(net_file, self.routes)
-        self.departures: list[Departure] = departures(scenario.demand, self.frame.mainline_lanes)
+        self.departures: list[Departure] = self._with_human(departures(scenario.demand, self.frame.mainline_lanes))
         self._origin = {d.vehicle_id: d.origin for d in self.departures}
         self._cav_ids = {d.vehicle_id for d in self.departures if d.type_id == CAV_TYPE}
         route_file = self.work_dir / "scenario.rou.xml"
@@ -131,7 +142,24 @@ class BridgeCore:
         self._braking_hard: set[str] = set()
         self._seen_collisions: set[tuple[str, str]] = set()
         self._samples: dict[str, VehicleSample] = {}
+        self.human_vehicle = scenario.bridge.human_vehicle
+        self._driver_input: DriverInput | None = None  # SUMO drives the human's vehicle until the first input
         self.current = self._step_data(0, 0.0, (), (), set(), ())
+
+    def _with_human(self, deps: list[Departure]) -> list[Departure]:
+        """The demand with the human-driven vehicle (if any) turned into a legacy vehicle of its own type."""
+        human = self.scenario.bridge.human_vehicle
+        if not human:
+            return deps
+        if human not in {d.vehicle_id for d in deps}:
+            examples = ", ".join(d.vehicle_id for d in deps[:4])
+            raise ValueError(f"bridge.human_vehicle {human!r} is not a vehicle of the demand (e.g. {examples})")
+        return [dataclasses.replace(d, type_id=HUMAN_TYPE, is_cav=False) if d.vehicle_id == human else d
+                for d in deps]
+
+    def drive_human(self, driver_input: DriverInput) -> None:
+        """Take a person's input for the human-driven vehicle (applied from the next step on)."""
+        self._driver_input = driver_input
 
     # -- stepping ---------------------------------------------------------------------
     def check(self, command: Command) -> str | None:
@@ -170,6 +198,8 @@ class BridgeCore:
                 self._fall_back(vehicle_id)
             else:
                 self._apply(command)
+        if self._driver_input is not None and self.human_vehicle in self._samples:
+            self._drive_human()
         positions = {vid: (float(self.current.x[i]), float(self.current.y[i]))
                      for vid, i in self.current.index().items()}
         self.channel.submit(self.current.step, list(declared_v2v), positions, set(self.current.active_cavs))
@@ -179,8 +209,7 @@ class BridgeCore:
     def _apply(self, command: Command) -> None:
         vehicles = self.scenario.vehicles
         a = command.acceleration
-        clamped = min(vehicles.accel, max(-vehicles.decel, a))
-        if clamped != a:
+        if min(vehicles.accel, max(-vehicles.decel, a)) != a:
             self.counters.clamped_commands += 1
         sample = self._samples[command.vehicle_id]
         lane_index = None
@@ -191,12 +220,31 @@ class BridgeCore:
         if command.vehicle_id not in self._controlled:
             self.sim.take_control(command.vehicle_id)
             self._controlled.add(command.vehicle_id)
-        # the acceleration held for one step, within the vehicle's speed range (speed mode 0 does not cap it)
-        end_speed = min(vehicles.max_speed, max(0.0, sample.speed + clamped * self.scenario.bridge.step_length))
-        self.sim.command(command.vehicle_id, end_speed, lane_index)
+        self._hold(command.vehicle_id, sample, a, lane_index)
         self.counters.controlled_steps += 1
         if self.scenario.bridge.gui:
             self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[0]))
+
+    def _hold(self, vehicle_id: str, sample: VehicleSample, acceleration: float, lane_index: int | None) -> None:
+        """Hold ``acceleration`` (clamped) for one step, within the vehicle's speed range (speed mode 0
+        does not cap it), and start the lane change to SUMO lane ``lane_index`` if given."""
+        vehicles = self.scenario.vehicles
+        a = min(vehicles.accel, max(-vehicles.decel, acceleration))
+        end_speed = min(vehicles.max_speed, max(0.0, sample.speed + a * self.scenario.bridge.step_length))
+        self.sim.command(vehicle_id, end_speed, lane_index)
+
+    def _drive_human(self) -> None:
+        sample = self._samples[self.human_vehicle]
+        if self.human_vehicle not in self._controlled:
+            self.sim.take_control(self.human_vehicle)
+            self._controlled.add(self.human_vehicle)
+        lane_index = None
+        if self._driver_input.lane_change:
+            current = self.frame.logical_lane(sample.edge, sample.lane_index)
+            lane_index = self._lane_change_index(sample, current + self._driver_input.lane_change)
+            self._driver_input = dataclasses.replace(self._driver_input, lane_change=0)  # once
+        self._hold(self.human_vehicle, sample, self._driver_input.acceleration, lane_index)
+        self.counters.human_steps += 1
 
     def _lane_change_index(self, sample: VehicleSample, target_lane: int) -> int | None:
         """SUMO lane index for a change into ``target_lane``: an existing lane next to the current one."""
@@ -235,6 +283,9 @@ class BridgeCore:
         step = self.current.step + 1
         cavs_present = {vid for vid in self._samples if vid in self._cav_ids}
         entered = tuple(v for v in counts.departed if v in self._cav_ids)
+        if self.scenario.bridge.gui:
+            for vehicle_id in entered:
+                self.sim.draw_range(vehicle_id, self.scenario.radar.front_range, RADAR_RANGE_COLOR)
         left = tuple(v for v in counts.arrived if v in self._cav_ids)
         self.current = self._step_data(step, counts.time, entered, left, cavs_present,
                                        tuple(self.channel.due(step, cavs_present)))

@@ -18,6 +18,7 @@ from sumo_bridge.frame import Routes
 ORIGIN_MAINLINE = 0
 ORIGIN_RAMP = 1
 CAV_TYPE = "cav"
+HUMAN_TYPE = "human"  # the vehicle a person drives (scenario.bridge.human_vehicle)
 _STREAM_DEPARTURES, _STREAM_DRIVERS, _STREAM_CAVS = 1, 2, 3
 
 
@@ -172,10 +173,11 @@ def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departu
               f'emissionClass="{v.emission_class}" carFollowModel="Krauss" laneChangeModel="LC2013"')
     types = {f"driver{k}": params for k, params in enumerate(driver_type_parameters(spec))}
     types[CAV_TYPE] = {"speedFactor": 1.0, "sigma": 0.0}
+    types[HUMAN_TYPE] = {"speedFactor": 1.0, "sigma": 0.0}
     lines = ["<routes>"]
     for type_id, params in types.items():
         attrs = " ".join(f'{name}="{value}"' for name, value in params.items())
-        color = "1,0,0" if type_id == CAV_TYPE else "1,1,1"
+        color = {CAV_TYPE: "1,0,0", HUMAN_TYPE: "1,1,0"}.get(type_id, "1,1,1")
         lines.append(f'    <vType id="{type_id}" {common} {attrs} speedDev="0" color="{color}"/>')
     lines.append(f'    <route id="mainline" edges="{" ".join(routes.mainline)}"/>')
     lines.append(f'    <route id="ramp" edges="{" ".join(routes.ramp)}"/>')

@@ -23,6 +23,8 @@ TOPIC_COMMANDS = "/cav_commands"
 TOPIC_INVITATIONS = "/v2v/invitations"
 TOPIC_RESPONSES = "/v2v/responses"
 TOPIC_DECISIONS = "/game_decisions"
+TOPIC_DRIVER_INPUT = "/driver_input"
+TOPIC_MARKERS = "/game_markers"
 
 STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
@@ -30,6 +32,7 @@ LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=R
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
 CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
                        durability=DurabilityPolicy.VOLATILE)
+INPUT_QOS = CLOCK_QOS  # a person's key presses: few, small, none to lose
 
 
 def stamp(time_s: float) -> Time:

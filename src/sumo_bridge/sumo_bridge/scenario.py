@@ -70,6 +70,7 @@ class BridgeConfig:
     gui: bool = False                  # run sumo-gui through TraCI instead of libsumo
     end_time: float = 0.0              # s; 0: run until the demand is served and the network empty
     max_time: float = 7200.0           # s; hard stop even if vehicles remain (reported)
+    human_vehicle: str = ""            # a vehicle of the demand that a person drives (/driver_input), or ""
 
     def __post_init__(self) -> None:
         if not 0.001 <= self.step_length <= 1.0:

@@ -176,6 +176,10 @@ class SumoSimulation:
         """Colour a vehicle (seen in sumo-gui)."""
         self._api.vehicle.setColor(vehicle_id, rgba)
 
+    def draw_range(self, vehicle_id: str, radius: float, rgba: tuple[int, int, int, int]) -> None:
+        """Draw a circle of ``radius`` m that follows the vehicle in sumo-gui (its radar range)."""
+        self._api.vehicle.highlight(vehicle_id, rgba, radius)
+
     def close(self) -> None:
         """End the simulation (writes SUMO's output files); safe to call twice."""
         if not self._closed:

@@ -1,0 +1,72 @@
+"""``rampgame drive``: a person drives one vehicle among the CAVs, in real time, watching sumo-gui.
+
+The graph runs through scripts/launch.sh (bridge paced to the wall clock, the fleet, the
+markers and the recorder with a bag) while the ``teleop`` node reads the person's keys in this
+terminal. The vehicle is legacy to the CAVs (it never answers invitations); metrics.json names
+it and counts its driven steps, and the bag holds its states and every /driver_input.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import shutil
+import subprocess
+import time
+from pathlib import Path
+
+import yaml
+
+from rampgame_bringup.runner import RunSpec, ros_metrics, start_graph, stop_graph
+from sumo_bridge.demand import ORIGIN_RAMP, departures
+from sumo_bridge.scenario import ScenarioConfig
+
+TELEOP = ("rampgame_bringup", "teleop")
+
+
+def pick_vehicle(scenario: ScenarioConfig, not_before: float = 8.0) -> str:
+    """The first legacy ramp vehicle departing at ``not_before`` s or later (time to get ready)."""
+    deps = departures(scenario.demand, scenario.network.geometry.mainline_lanes)
+    for d in deps:
+        if d.origin == ORIGIN_RAMP and not d.is_cav and d.time >= not_before:
+            return d.vehicle_id
+    raise ValueError(f"no legacy ramp vehicle departs after {not_before} s: lower --penetration or raise --duration")
+
+
+def drive_spec(spec: RunSpec, vehicle: str | None, gui: bool) -> tuple[RunSpec, str]:
+    """The run with the bridge in real time (and sumo-gui), the person's vehicle named, markers and a bag."""
+    if gui and not os.environ.get("DISPLAY"):
+        raise ValueError("sumo-gui needs a display (DISPLAY is not set): use --no-gui to drive without it")
+    scenario = spec.scenario()
+    vehicle = vehicle or pick_vehicle(scenario)
+    scenario = scenario.replace("bridge", realtime=True, gui=gui, human_vehicle=vehicle)
+    spec.out.mkdir(parents=True, exist_ok=True)
+    config = spec.out / "drive_scenario.yaml"
+    config.write_text(yaml.safe_dump(json.loads(json.dumps(scenario.as_dict())), sort_keys=True))
+    bag = spec.bag or spec.out / "bag"
+    if bag.exists():
+        shutil.rmtree(bag)
+    driven = dataclasses.replace(spec, config=config, bag=bag, markers=True, mode="ros")
+    driven.validate()
+    return driven, vehicle
+
+
+def run_drive(spec: RunSpec, launch_script: Path, teleop: list[str], vehicle: str | None, gui: bool) -> dict | None:
+    """Run the graph, let the person drive from this terminal; metrics when the run ends, None if they quit."""
+    spec, vehicle = drive_spec(spec, vehicle, gui)
+    print(f"you drive {vehicle} (a ramp vehicle); the run starts when everything is up. Output: {spec.out}")
+    start = time.monotonic()
+    with open(spec.out / "graph.log", "w") as log:
+        graph = start_graph(spec, launch_script, log)
+        try:
+            finished = subprocess.run([*teleop, "--ros-args", "-p", f"vehicle_id:={vehicle}"],
+                                      check=False).returncode == 0
+        except KeyboardInterrupt:
+            finished = False
+        if not finished:
+            print("you quit before the end of the run: stopping it (no metrics)")
+            stop_graph(graph)
+            return None
+        code = graph.wait(timeout=120)
+    return ros_metrics(spec, code, time.monotonic() - start)

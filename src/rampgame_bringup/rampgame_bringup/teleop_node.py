@@ -1,0 +1,115 @@
+"""The ``teleop`` node: a person drives one vehicle from the terminal (keys in rampgame_bringup.driving).
+
+Publishes DriverInput on /driver_input at every key press (and once a second, so a bridge
+that starts later still gets the held input) and shows the vehicle's speed and lane from
+/legacy_states. The bridge must name the same vehicle in ``scenario.bridge.human_vehicle``
+and should run with ``scenario.bridge.realtime: true`` (scripts/drive.sh does both).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import select
+import sys
+import termios
+import tty
+
+import rclpy
+from rampgame_msgs.msg import DriverInput, RunStatus, VehicleStates
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.utilities import remove_ros_args
+
+from rampgame_bringup.driving import HELP, Pedals, split_keys
+from sumo_bridge.protocol import INPUT_QOS, STEP_QOS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES, TOPIC_RUN_STATUS
+
+LANE_NAMES = {-1: "ramp/acceleration lane"}
+
+
+class TeleopNode(Node):
+    """Reads keys from a file descriptor (the terminal) and drives ``vehicle_id``."""
+
+    def __init__(self, key_fd: int, out=sys.stdout, **kwargs) -> None:
+        super().__init__("teleop", **kwargs)
+        self.declare_parameter("vehicle_id", "")
+        self.declare_parameter("acceleration_step", 1.0)
+        self.vehicle_id = self.get_parameter("vehicle_id").value
+        if not self.vehicle_id:
+            raise ValueError("vehicle_id must name the vehicle to drive (as scenario.bridge.human_vehicle)")
+        self.pedals = Pedals(step=float(self.get_parameter("acceleration_step").value))
+        self.done = False
+        self.run_finished = False
+        self._fd, self._out = key_fd, out
+        self._state = "waiting for the vehicle to enter"
+        self._pub = self.create_publisher(DriverInput, TOPIC_DRIVER_INPUT, INPUT_QOS)
+        self.create_subscription(VehicleStates, TOPIC_LEGACY_STATES, self._on_states, STEP_QOS)
+        self.create_subscription(RunStatus, TOPIC_RUN_STATUS, self._on_status, STEP_QOS)
+        self.create_timer(0.02, self._read_keys)
+        self.create_timer(1.0, lambda: self._publish(0))
+        self.create_timer(0.2, self._show)
+        print(f"driving {self.vehicle_id}: {HELP}", file=out, flush=True)
+
+    def _read_keys(self) -> None:
+        while select.select([self._fd], [], [], 0)[0]:
+            data = os.read(self._fd, 64).decode(errors="ignore")
+            if not data:
+                self.done = True  # end of input
+                return
+            for key in split_keys(data):
+                result = self.pedals.press(key)
+                if result is None:
+                    self.done = True
+                    return
+                self._publish(result[1])
+
+    def _publish(self, lane_change: int) -> None:
+        msg = DriverInput(vehicle_id=self.vehicle_id, acceleration=self.pedals.acceleration, lane_change=lane_change)
+        msg.header.stamp = self.get_clock().now().to_msg()
+        self._pub.publish(msg)
+
+    def _on_status(self, msg: RunStatus) -> None:
+        if msg.finished:
+            self.done = self.run_finished = True
+
+    def _on_states(self, msg: VehicleStates) -> None:
+        if self.vehicle_id in msg.id:
+            i = msg.id.index(self.vehicle_id)
+            lane = LANE_NAMES.get(msg.lane[i], f"lane {msg.lane[i]}")
+            self._state = f"t {msg.header.stamp.sec:5d} s  speed {msg.speed[i]:5.2f} m/s  {lane}  s {msg.s[i]:7.1f} m"
+
+    def _show(self) -> None:
+        print(f"\r{self._state}  acceleration set {self.pedals.acceleration:+.1f} m/s^2   ", end="", file=self._out,
+              flush=True)
+
+
+def main(args: list[str] | None = None) -> None:
+    """Entry point of the ``teleop`` executable (needs a terminal): exit 0 when the run finished,
+    130 when the person quit (q, Ctrl-C) before."""
+    argv = sys.argv if args is None else args
+    argparse.ArgumentParser(prog="teleop", description="Drive the vehicle named by the vehicle_id parameter "
+                            f"from this terminal. {HELP}").parse_args(remove_ros_args(argv)[1:])
+    fd = sys.stdin.fileno()
+    if not os.isatty(fd):
+        print("teleop: standard input is not a terminal (run it in a terminal or tmux)", file=sys.stderr)
+        sys.exit(2)
+    rclpy.init(args=argv)
+    try:
+        node = TeleopNode(fd)
+    except ValueError as error:
+        print(f"teleop: {error}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    saved = termios.tcgetattr(fd)
+    tty.setcbreak(fd)
+    try:
+        while rclpy.ok() and not node.done:
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        termios.tcsetattr(fd, termios.TCSADRAIN, saved)
+        print("\nthe run finished" if node.run_finished else "\nyou quit", file=sys.stdout)
+        node.destroy_node()
+        rclpy.try_shutdown()
+    sys.exit(0 if node.run_finished else 130)
