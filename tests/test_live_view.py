@@ -3,6 +3,7 @@ the teleop keys."""
 
 from __future__ import annotations
 
+import json
 import math
 
 import pytest
@@ -12,10 +13,12 @@ from rclpy.parameter import Parameter
 from visualization_msgs.msg import Marker
 
 from rampgame_bringup.bag import read_messages
+from rampgame_bringup.cli import main
 from rampgame_bringup.dashboard import Dashboard
 from rampgame_bringup.driving import Pedals, split_keys
 from rampgame_bringup.markers import FALLBACK_RGBA, HUMAN_RGBA, ROLE_RGBA, VehicleView, game_markers
 from rampgame_bringup.markers_node import GameMarkersNode
+from rampgame_bringup.merge_plots import merges, read_tracks
 from rampgame_bringup.recorder_node import RecorderNode
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import spin_until
@@ -54,32 +57,65 @@ def test_markers_show_boxes_roles_and_game_links():
     assert (links[0].points[0].x, links[0].points[1].y) == (7.5, pytest.approx(3.0))
 
 
-def test_markers_reach_the_bag_through_the_graph(ros_context, tmp_path):
-    scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=20.0, penetration=0.7,
-                                        seed=2).replace("bridge", end_time=20.0)
+@pytest.fixture(scope="module")
+def recorded_run(tmp_path_factory):
+    """40 s of the graph in one process, with the markers node and a bag."""
+    import uuid
+
+    import rclpy
+    from rclpy.context import Context
+
+    tmp = tmp_path_factory.mktemp("live")
+    context = Context()
+    rclpy.init(context=context, domain_id=int(uuid.uuid4().int % 100) + 100)
+    scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=40.0, penetration=0.7,
+                                        seed=2).replace("bridge", end_time=40.0)
     values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
-    values.update({"output_dir": str(tmp_path / "bridge"), "startup_timeout": 10.0, "observers": 1})
-    executor = EventsExecutor(context=ros_context)
-    recorder = RecorderNode(context=ros_context, parameter_overrides=[
-        Parameter("output_dir", value=str(tmp_path / "rec")), Parameter("bag", value=str(tmp_path / "bag"))])
-    markers = GameMarkersNode(context=ros_context, parameter_overrides=[Parameter("period_steps", value=10)])
-    fleet = CavFleetNode(executor, context=ros_context)
-    bridge = SumoBridgeNode(context=ros_context, parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
+    values.update({"output_dir": str(tmp / "bridge"), "startup_timeout": 10.0, "observers": 1})
+    executor = EventsExecutor(context=context)
+    recorder = RecorderNode(context=context, parameter_overrides=[
+        Parameter("output_dir", value=str(tmp / "rec")), Parameter("bag", value=str(tmp / "bag"))])
+    markers = GameMarkersNode(context=context, parameter_overrides=[Parameter("period_steps", value=10)])
+    fleet = CavFleetNode(executor, context=context)
+    bridge = SumoBridgeNode(context=context, parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
     nodes = (recorder, markers, fleet, bridge)
     for node in nodes:
         executor.add_node(node)
     try:
         assert spin_until(executor, lambda: recorder.done and markers.done, timeout_sec=300)
+        yield tmp / "bag", markers.published
     finally:
         for node in nodes:
             node.destroy_node()
-    arrays = [msg for _, _, msg in read_messages(tmp_path / "bag", [TOPIC_MARKERS])]
-    # steps 0, 10, ..., 990 (step 1000 is the last: no step after it)
-    assert len(arrays) == markers.published == 100
+        rclpy.try_shutdown(context=context)
+
+
+def test_markers_reach_the_bag_through_the_graph(recorded_run):
+    bag, published = recorded_run
+    arrays = [msg for _, _, msg in read_messages(bag, [TOPIC_MARKERS])]
+    # steps 0, 10, ..., 1990 (step 2000 is the last: no step after it)
+    assert len(arrays) == published == 200
     kinds = {m.ns for a in arrays for m in a.markers}
     assert {"vehicles", "labels", "games"} <= kinds
     assert all(a.markers[0].action == Marker.DELETEALL for a in arrays)
     assert all(m.header.frame_id == "map" for a in arrays for m in a.markers)
+
+
+def test_time_space_and_merge_figures_from_the_bag(recorded_run, tmp_path, capsys):
+    bag, _ = recorded_run
+    tracks = read_tracks(bag)
+    events = merges(tracks)
+    assert events and all(0.0 <= m.s <= 89.0 + 1.0 and m.lane == 0 for m in events)
+    merged_cav = next(m.vehicle_id for m in events if tracks[m.vehicle_id].is_cav)
+    assert main(["analyze", str(bag), "--merge", merged_cav, "--plot", str(tmp_path / "merge.png"),
+                 "--time-space", str(tmp_path / "ts.png")]) == 0
+    summary = json.loads(capsys.readouterr().out.split("\n", 1)[1])
+    assert summary["vehicle_id"] == merged_cav and summary["competitor"] in tracks
+    assert summary["merge_time_s"] == pytest.approx(next(m.time for m in events if m.vehicle_id == merged_cav))
+    for png in ("merge.png", "ts.png"):
+        assert (tmp_path / png).stat().st_size > 20_000
+    assert main(["analyze", str(bag), "--merge", "ramp.999"]) == 2
+    assert "is not in" in capsys.readouterr().err
 
 
 def test_dashboard_rates_from_status_messages():

@@ -111,6 +111,17 @@ def _analyze(args: argparse.Namespace) -> int:
 
     from rampgame_bringup.analysis import metrics_from_bag
 
+    if not (args.bag / "metadata.yaml").is_file():
+        raise ValueError(f"{args.bag} is not a readable rosbag2 folder (no metadata.yaml)")
+    if args.merge or args.time_space:
+        from rampgame_bringup.merge_plots import plot_merge, plot_time_space
+
+        if args.time_space:
+            print(f"time-space diagram -> {plot_time_space(args.bag, args.time_space)}")
+        if args.merge:
+            plot = args.plot or args.bag.parent / f"merge_{args.merge}.png"
+            print(json.dumps(plot_merge(args.bag, args.merge, plot), indent=2))
+        return 0
     print(json.dumps(metrics_from_bag(args.bag), indent=2, sort_keys=True))
     return 0
 
@@ -177,8 +188,13 @@ def build_parser() -> argparse.ArgumentParser:
     report.add_argument("dir", type=Path)
     report.set_defaults(handler=_report)
 
-    analyze = sub.add_parser("analyze", help="per-class metrics recomputed from a recorded bag alone")
+    analyze = sub.add_parser("analyze", help="per-class metrics recomputed from a recorded bag alone, or its figures")
     analyze.add_argument("bag", type=Path)
+    analyze.add_argument("--merge", metavar="VEHICLE_ID", help="plot this ramp vehicle's merge: both vehicles' "
+                         "speeds, their gap and roles over time (to --plot, default BAG/../merge_ID.png)")
+    analyze.add_argument("--plot", type=Path, help="where --merge writes its PNG")
+    analyze.add_argument("--time-space", type=Path, metavar="PNG", help="write the run's time-space diagram "
+                         "with the merge events marked")
     analyze.set_defaults(handler=_analyze)
 
     drive = sub.add_parser("drive", help="drive one vehicle yourself among the CAVs, in real time, in sumo-gui")
