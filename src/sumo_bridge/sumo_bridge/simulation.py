@@ -104,7 +104,7 @@ class SumoSimulation:
         if options.tripinfo_file is not None:
             args += ["--tripinfo-output", str(options.tripinfo_file), "--device.emissions.probability", "1"]
         if options.gui:
-            args += ["--start", "--quit-on-end"]
+            args += ["--start", "--quit-on-end", "--window-size", "1600,800", "--window-pos", "0,0"]
         try:
             self._api.start(args)
         except self._api.TraCIException as error:
@@ -179,6 +179,13 @@ class SumoSimulation:
     def draw_range(self, vehicle_id: str, radius: float, rgba: tuple[int, int, int, int]) -> None:
         """Draw a circle of ``radius`` m that follows the vehicle in sumo-gui (its radar range)."""
         self._api.vehicle.highlight(vehicle_id, rgba, radius)
+
+    def screenshot(self, path: Path, centre: tuple[float, float], zoom: float, size: tuple[int, int]) -> None:
+        """sumo-gui only: save the view centred on ``centre`` (m) at ``zoom`` (%) after the next step."""
+        view = self._api.gui.DEFAULT_VIEW
+        self._api.gui.setOffset(view, *centre)
+        self._api.gui.setZoom(view, zoom)
+        self._api.gui.screenshot(view, str(path), *size)
 
     def close(self) -> None:
         """End the simulation (writes SUMO's output files); safe to call twice."""
