@@ -62,7 +62,8 @@ def test_every_message_type_is_covered():
 def test_per_step_messages_carry_a_step_id():
     for cls in MESSAGE_TYPES:
         fields = cls.get_fields_and_field_types()
-        if "header" in fields and cls.__name__ != "ScenarioInfo":
+        # ScenarioInfo is latched once; DriverInput is a person's key press, on the wall clock
+        if "header" in fields and cls.__name__ not in ("ScenarioInfo", "DriverInput"):
             assert fields.get("step") == "uint64", cls.__name__
 
 

@@ -7,17 +7,14 @@ far, from /run_status and /game_decisions. :class:`Dashboard` is the arithmetic,
 
 from __future__ import annotations
 
-import argparse
 import sys
 import time
 from collections import deque
 
-import rclpy
 from rampgame_msgs.msg import GameDecisions, RunStatus
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.utilities import remove_ros_args
 
+from rampgame_bringup.node_main import run_node
 from sumo_bridge import protocol as p
 
 WINDOW_S = 5.0  # s of wall time over which the rates are measured
@@ -92,17 +89,5 @@ class DashboardNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``run_dashboard``."""
-    argv = sys.argv if args is None else args
-    argparse.ArgumentParser(prog="run_dashboard", description="A live line about the running scenario "
-                            "(on standard error).").parse_args(remove_ros_args(argv)[1:])
-    rclpy.init(args=argv)
-    node = DashboardNode()
-    try:
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        print(file=sys.stderr)
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(args, "run_dashboard", "A live line about the running scenario (on standard error).", DashboardNode)
+    print(file=sys.stderr)

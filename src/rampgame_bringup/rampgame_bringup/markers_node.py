@@ -7,19 +7,15 @@ commands, so every CAV's role and every game of step k are here too. Parameter
 
 from __future__ import annotations
 
-import argparse
-import sys
 from collections import defaultdict
 
-import rclpy
 from rampgame_msgs.msg import CavCommands, GameDecisions, RunStatus, ScenarioInfo, VehicleStates
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.utilities import remove_ros_args
 from visualization_msgs.msg import MarkerArray
 
 from rampgame_bringup.markers import VehicleView, game_markers
+from rampgame_bringup.node_main import run_node
 from sumo_bridge import protocol as p
 
 
@@ -82,16 +78,5 @@ class GameMarkersNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``game_markers``."""
-    argv = sys.argv if args is None else args
-    argparse.ArgumentParser(prog="game_markers", description="Publish the merging game as "
-                            "visualization_msgs/MarkerArray on /game_markers.").parse_args(remove_ros_args(argv)[1:])
-    rclpy.init(args=argv)
-    node = GameMarkersNode()
-    try:
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(args, "game_markers", "Publish the merging game as visualization_msgs/MarkerArray on /game_markers.",
+             GameMarkersNode)

@@ -8,25 +8,21 @@ to an MCAP rosbag2. When /run_status says the run finished it writes
 
 from __future__ import annotations
 
-import argparse
 import json
-import sys
 import time
 from pathlib import Path
 
-import rclpy
 from rampgame_msgs.msg import (CavCommands, DriverInput, GameDecisions, GameInvitations, GameResponses,
                                RadarDetections, RunStatus, ScenarioInfo, StepInfo, VehicleStates)
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
-from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
 from visualization_msgs.msg import MarkerArray
 
 from rampgame_bringup.bag import BagWriter
 from rampgame_bringup.metrics import MetricsCollector
 from rampgame_bringup.moves import MovesModel
+from rampgame_bringup.node_main import run_node
 from sumo_bridge import protocol as p
 
 RECORDED = {
@@ -124,21 +120,5 @@ class RecorderNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``run_recorder``."""
-    argv = sys.argv if args is None else args
-    argparse.ArgumentParser(prog="run_recorder", description="Record a run's metrics (and with the bag "
-                            "parameter, every topic to an MCAP rosbag2).").parse_args(remove_ros_args(argv)[1:])
-    rclpy.init(args=argv)
-    try:
-        node = RecorderNode()
-    except ValueError as error:
-        print(f"run_recorder: {error}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(2)
-    try:
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(args, "run_recorder", "Record a run's metrics (and with the bag parameter, every topic to an "
+             "MCAP rosbag2).", RecorderNode)

@@ -8,20 +8,17 @@ and should run with ``scenario.bridge.realtime: true`` (scripts/drive.sh does bo
 
 from __future__ import annotations
 
-import argparse
 import os
 import select
 import sys
 import termios
 import tty
 
-import rclpy
 from rampgame_msgs.msg import DriverInput, RunStatus, VehicleStates
-from rclpy.executors import ExternalShutdownException
 from rclpy.node import Node
-from rclpy.utilities import remove_ros_args
 
 from rampgame_bringup.driving import HELP, Pedals, split_keys
+from rampgame_bringup.node_main import run_node
 from sumo_bridge.protocol import INPUT_QOS, STEP_QOS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES, TOPIC_RUN_STATUS
 
 LANE_NAMES = {-1: "ramp/acceleration lane"}
@@ -86,30 +83,22 @@ class TeleopNode(Node):
 def main(args: list[str] | None = None) -> None:
     """Entry point of the ``teleop`` executable (needs a terminal): exit 0 when the run finished,
     130 when the person quit (q, Ctrl-C) before."""
-    argv = sys.argv if args is None else args
-    argparse.ArgumentParser(prog="teleop", description="Drive the vehicle named by the vehicle_id parameter "
-                            f"from this terminal. {HELP}").parse_args(remove_ros_args(argv)[1:])
     fd = sys.stdin.fileno()
-    if not os.isatty(fd):
-        print("teleop: standard input is not a terminal (run it in a terminal or tmux)", file=sys.stderr)
-        sys.exit(2)
-    rclpy.init(args=argv)
-    try:
+    saved: list = []
+
+    def make_node() -> TeleopNode:
+        if not os.isatty(fd):
+            raise ValueError("standard input is not a terminal (run it in a terminal or tmux)")
         node = TeleopNode(fd)
-    except ValueError as error:
-        print(f"teleop: {error}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(2)
-    saved = termios.tcgetattr(fd)
-    tty.setcbreak(fd)
+        saved.append(termios.tcgetattr(fd))
+        tty.setcbreak(fd)
+        return node
+
     try:
-        while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
+        node = run_node(args, "teleop", f"Drive the vehicle named by the vehicle_id parameter from this terminal. "
+                        f"{HELP}", make_node)
     finally:
-        termios.tcsetattr(fd, termios.TCSADRAIN, saved)
-        print("\nthe run finished" if node.run_finished else "\nyou quit", file=sys.stdout)
-        node.destroy_node()
-        rclpy.try_shutdown()
+        if saved:
+            termios.tcsetattr(fd, termios.TCSADRAIN, saved[0])
+    print("\nthe run finished" if node.run_finished else "\nyou quit")
     sys.exit(0 if node.run_finished else 130)

@@ -1,0 +1,35 @@
+"""The entry-point skeleton shared by this package's node executables (the Jazzy idiom)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Callable
+
+import rclpy
+from rclpy.executors import ExternalShutdownException
+from rclpy.node import Node
+from rclpy.utilities import remove_ros_args
+
+
+def run_node(argv: list[str] | None, prog: str, description: str, make_node: Callable[[], Node]) -> Node:
+    """Parse ``--help``, init rclpy, build the node (a ValueError: message and exit 2), spin it until
+    its ``done`` flag, Ctrl-C or shutdown, then destroy it and shut rclpy down; returns the node."""
+    argv = sys.argv if argv is None else argv
+    argparse.ArgumentParser(prog=prog, description=description).parse_args(remove_ros_args(argv)[1:])
+    rclpy.init(args=argv)
+    try:
+        node = make_node()
+    except ValueError as error:
+        print(f"{prog}: {error}", file=sys.stderr)
+        rclpy.try_shutdown()
+        sys.exit(2)
+    try:
+        while rclpy.ok() and not node.done:
+            rclpy.spin_once(node, timeout_sec=0.1)
+    except (KeyboardInterrupt, ExternalShutdownException):
+        pass
+    finally:
+        node.destroy_node()
+        rclpy.try_shutdown()
+    return node
