@@ -50,6 +50,10 @@ CASES = {
                    r"exists already"),
     "bag in direct mode": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--bag",
                                       str(d / "bag")], r"needs --mode ros"),
+    "human vehicle not in the demand": (
+        lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--config",
+                   _config(d, "bridge:\n  human_vehicle: nobody\n")],
+        r"bridge.human_vehicle 'nobody' is not a vehicle of the demand \(e.g. main.1, "),
     "unreadable bag": (lambda d: ["analyze", str(d / "nothing_here")], r"not a readable rosbag2 folder"),
 }
 

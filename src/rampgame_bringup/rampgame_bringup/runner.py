@@ -21,6 +21,7 @@ from rampgame_bringup.moves import MovesModel
 from rampgame_cav.strategy import StrategyConfig, strategy_factory
 from sumo_bridge.core import BridgeCore, StepData
 from sumo_bridge.config_tree import flatten
+from sumo_bridge.demand import departures, with_human_driver
 from sumo_bridge.frame import build_frame
 from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.simulation import sumo_version
@@ -61,8 +62,9 @@ class RunSpec:
         """Check every input before anything is written; ``ValueError`` names the offending one."""
         scenario = self.scenario()
         source = scenario.network
-        if source.net_file:
-            build_frame(Path(source.net_file), source.routes())
+        lanes = build_frame(Path(source.net_file), source.routes()).mainline_lanes if source.net_file \
+            else source.geometry.mainline_lanes
+        with_human_driver(departures(scenario.demand, lanes), scenario.bridge.human_vehicle)
         self.strategy_parameters()
         strategy_factory(self.strategy)
         if self.mode not in MODES:
@@ -239,5 +241,4 @@ def ros_metrics(spec: RunSpec, code: int, wall: float) -> dict:
 
 
 def _departures(scenario: ScenarioConfig):
-    from sumo_bridge.demand import departures
     return departures(scenario.demand, scenario.network.geometry.mainline_lanes)

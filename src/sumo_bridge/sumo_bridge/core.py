@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_bridge.demand import CAV_TYPE, HUMAN_TYPE, ORIGIN_RAMP, Departure, departures, routes_xml
+from sumo_bridge.demand import CAV_TYPE, ORIGIN_RAMP, Departure, departures, routes_xml, with_human_driver
 from sumo_bridge.frame import MergeFrame, build_frame
 from sumo_bridge.network import build_network
 from sumo_bridge.radar import Radar, RadarReturns
@@ -121,7 +121,8 @@ class BridgeCore:
         net_file = Path(source.net_file) if source.net_file else build_network(source.geometry, self.work_dir)
         self.routes = source.routes()
         self.frame: MergeFrame = build_frame(net_file, self.routes)
-        self.departures: list[Departure] = self._with_human(departures(scenario.demand, self.frame.mainline_lanes))
+        self.departures: list[Departure] = with_human_driver(departures(scenario.demand, self.frame.mainline_lanes),
+                                                                 scenario.bridge.human_vehicle)
         self._origin = {d.vehicle_id: d.origin for d in self.departures}
         self._cav_ids = {d.vehicle_id for d in self.departures if d.type_id == CAV_TYPE}
         route_file = self.work_dir / "scenario.rou.xml"
@@ -145,17 +146,6 @@ class BridgeCore:
         self.human_vehicle = scenario.bridge.human_vehicle
         self._driver_input: DriverInput | None = None  # SUMO drives the human's vehicle until the first input
         self.current = self._step_data(0, 0.0, (), (), set(), ())
-
-    def _with_human(self, deps: list[Departure]) -> list[Departure]:
-        """The demand with the human-driven vehicle (if any) turned into a legacy vehicle of its own type."""
-        human = self.scenario.bridge.human_vehicle
-        if not human:
-            return deps
-        if human not in {d.vehicle_id for d in deps}:
-            examples = ", ".join(d.vehicle_id for d in deps[:4])
-            raise ValueError(f"bridge.human_vehicle {human!r} is not a vehicle of the demand (e.g. {examples})")
-        return [dataclasses.replace(d, type_id=HUMAN_TYPE, is_cav=False) if d.vehicle_id == human else d
-                for d in deps]
 
     def drive_human(self, driver_input: DriverInput) -> None:
         """Take a person's input for the human-driven vehicle (applied from the next step on)."""
@@ -217,17 +207,17 @@ class BridgeCore:
             lane_index = self._lane_change_index(sample, command.target_lane)
             if lane_index is None:
                 self.counters.invalid_lane_changes += 1
-        if command.vehicle_id not in self._controlled:
-            self.sim.take_control(command.vehicle_id)
-            self._controlled.add(command.vehicle_id)
         self._hold(command.vehicle_id, sample, a, lane_index)
         self.counters.controlled_steps += 1
         if self.scenario.bridge.gui:
             self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[0]))
 
     def _hold(self, vehicle_id: str, sample: VehicleSample, acceleration: float, lane_index: int | None) -> None:
-        """Hold ``acceleration`` (clamped) for one step, within the vehicle's speed range (speed mode 0
-        does not cap it), and start the lane change to SUMO lane ``lane_index`` if given."""
+        """Take the vehicle from SUMO's driver if needed, hold ``acceleration`` (clamped) for one step within
+        the vehicle's speed range (speed mode 0 does not cap it), start the lane change to ``lane_index``."""
+        if vehicle_id not in self._controlled:
+            self.sim.take_control(vehicle_id)
+            self._controlled.add(vehicle_id)
         vehicles = self.scenario.vehicles
         a = min(vehicles.accel, max(-vehicles.decel, acceleration))
         end_speed = min(vehicles.max_speed, max(0.0, sample.speed + a * self.scenario.bridge.step_length))
@@ -235,9 +225,6 @@ class BridgeCore:
 
     def _drive_human(self) -> None:
         sample = self._samples[self.human_vehicle]
-        if self.human_vehicle not in self._controlled:
-            self.sim.take_control(self.human_vehicle)
-            self._controlled.add(self.human_vehicle)
         lane_index = None
         if self._driver_input.lane_change:
             current = self.frame.logical_lane(sample.edge, sample.lane_index)

@@ -8,6 +8,8 @@ vehicle is a CAV at penetration 0.7 whenever it is one at 0.3.
 
 from __future__ import annotations
 
+import dataclasses
+
 import math
 from dataclasses import dataclass, field
 
@@ -148,6 +150,18 @@ class VehicleParameters:
                 raise ValueError(f"vehicles.{name} must be a positive number, got {value!r}")
         if self.emergency_decel < self.decel:
             raise ValueError(f"vehicles.emergency_decel ({self.emergency_decel}) must be >= decel ({self.decel})")
+
+
+def with_human_driver(deps: list[Departure], vehicle_id: str) -> list[Departure]:
+    """The demand with vehicle ``vehicle_id`` (if not empty) driven by a person: a legacy vehicle of its
+    own type; ``ValueError`` if the demand has no such vehicle."""
+    if not vehicle_id:
+        return deps
+    if vehicle_id not in {d.vehicle_id for d in deps}:
+        examples = ", ".join(d.vehicle_id for d in deps[:4])
+        raise ValueError(f"bridge.human_vehicle {vehicle_id!r} is not a vehicle of the demand (e.g. {examples})")
+    return [dataclasses.replace(d, type_id=HUMAN_TYPE, is_cav=False) if d.vehicle_id == vehicle_id else d
+            for d in deps]
 
 
 def driver_type_parameters(spec: DemandSpec) -> list[dict[str, float]]:
