@@ -54,6 +54,8 @@ CASES = {
         lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--config",
                    _config(d, "bridge:\n  human_vehicle: nobody\n")],
         r"bridge.human_vehicle 'nobody' is not a vehicle of the demand \(e.g. main.1, "),
+    "markers in direct mode": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--markers"],
+                               r"need --mode ros"),
     "unreadable bag": (lambda d: ["analyze", str(d / "nothing_here")], r"not a readable rosbag2 folder"),
 }
 
