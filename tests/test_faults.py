@@ -184,3 +184,39 @@ def test_fleet_without_a_bridge_gives_up_with_a_clear_message(watch, tmp_path):
     assert fleet.returncode == 1
     assert "no step from the bridge within 2 s of start: is it running?" in fleet.stdout + fleet.stderr
     assert "Traceback" not in fleet.stderr
+
+
+def test_a_killed_run_stops_its_whole_graph(watch, tmp_path):
+    executor, watcher, env = watch
+    out = tmp_path / "run"
+    run = _start(["python", "-m", "rampgame_bringup.cli", "run", "--demand", "3400", "--penetration", "0.7",
+                  "--duration", "600", "--mode", "ros", "--out", str(out)], env, tmp_path / "run.log")
+    try:
+        assert spin_until(executor, lambda: watcher.seen(lambda s: s.step >= 100), timeout_sec=120)
+        run.terminate()  # SIGTERM, as a closed terminal or a job scheduler would send
+        assert run.wait(timeout=60) != 0
+    finally:
+        _stop(run)
+    left = subprocess.run(["pgrep", "-f", str(out / "graph_params.yaml")], capture_output=True,
+                          text=True, check=False).stdout.split()
+    assert not left, f"graph processes left running: {left}"
+    assert not (out / "metrics.json").exists()
+
+
+def test_concurrent_runs_on_one_machine_do_not_mix(tmp_path):
+    # neither run is given a domain: each must pick its own, or each recorder sees both bridges
+    env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
+    runs = {name: _start(["python", "-m", "rampgame_bringup.cli", "run", "--demand", "3400", "--penetration", "0.7",
+                          "--seed", "2", "--duration", "20", "--mode", "ros", "--out", str(tmp_path / name)], env,
+                         tmp_path / f"{name}.log") for name in ("a", "b")}
+    try:
+        for name, run in runs.items():
+            assert run.wait(timeout=600) == 0, (tmp_path / f"{name}.log").read_text()
+    finally:
+        _stop(*runs.values())
+    metrics = {name: json.loads((tmp_path / name / "metrics.json").read_text()) for name in runs}
+    for document in metrics.values():
+        document.pop("wall_time_s")
+    assert metrics["a"] == metrics["b"] and metrics["a"]["fallback_steps"] == 0
+    domains = {(tmp_path / name / "graph.log").read_text().splitlines()[0] for name in runs}
+    assert len(domains) == 2, domains

@@ -18,11 +18,10 @@ from pathlib import Path
 
 import yaml
 
-from rampgame_bringup.runner import RunSpec, ros_metrics, start_graph, stop_graph
+from rampgame_bringup.runner import RunSpec, reserved_domain, ros_metrics, start_graph, stop_graph
 from sumo_bridge.demand import ORIGIN_RAMP, departures
 from sumo_bridge.scenario import ScenarioConfig
 
-TELEOP = ("rampgame_bringup", "teleop")
 
 
 def pick_vehicle(scenario: ScenarioConfig, not_before: float = 8.0) -> str:
@@ -57,10 +56,13 @@ def run_drive(spec: RunSpec, launch_script: Path, teleop: list[str], vehicle: st
     spec, vehicle = drive_spec(spec, vehicle, gui)
     print(f"you drive {vehicle} (a ramp vehicle); the run starts when everything is up. Output: {spec.out}")
     start = time.monotonic()
-    with open(spec.out / "graph.log", "w") as log:
+    with reserved_domain(spec) as domain, open(spec.out / "graph.log", "w") as log:
+        spec = dataclasses.replace(spec, domain_id=domain)
+        env = {**os.environ, "ROS_DOMAIN_ID": str(domain)}
         graph = start_graph(spec, launch_script, log)
+        print(f"the graph is on ROS_DOMAIN_ID={spec.domain_id} (export it for RViz or ros2 topic echo)")
         try:
-            finished = subprocess.run([*teleop, "--ros-args", "-p", f"vehicle_id:={vehicle}"],
+            finished = subprocess.run([*teleop, "--ros-args", "-p", f"vehicle_id:={vehicle}"], env=env,
                                       check=False).returncode == 0
         except KeyboardInterrupt:
             finished = False

@@ -2,14 +2,20 @@
 
 from __future__ import annotations
 
+import dataclasses
+import fcntl
 import importlib.metadata
 import json
 import math
 import os
+import random
 import signal
 import subprocess
 import sys
+import tempfile
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -27,6 +33,7 @@ from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.simulation import sumo_version
 
 MODES = ("ros", "direct")
+AUTO_DOMAINS = (1, 100)  # [from, to): a run without ROS_DOMAIN_ID gets a random domain of these
 
 
 @dataclass(frozen=True)
@@ -187,8 +194,35 @@ def ros_parameter_file(spec: RunSpec, path: Path) -> Path:
     return path
 
 
+@contextmanager
+def reserved_domain(spec: RunSpec) -> Iterator[int]:
+    """The run's DDS domain, held while the context lasts: ``spec.domain_id``, else ROS_DOMAIN_ID, else one
+    of AUTO_DOMAINS that no other run on this machine holds (a lock file each). Two runs on one domain
+    would mix their topics."""
+    if spec.domain_id is not None:
+        yield spec.domain_id
+        return
+    if os.environ.get("ROS_DOMAIN_ID"):
+        yield int(os.environ["ROS_DOMAIN_ID"])
+        return
+    candidates = random.SystemRandom().sample(range(*AUTO_DOMAINS), AUTO_DOMAINS[1] - AUTO_DOMAINS[0])
+    for domain in candidates:
+        lock = open(Path(tempfile.gettempdir()) / f"rampgame-domain-{domain}.lock", "w")
+        try:
+            fcntl.flock(lock, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            lock.close()
+            continue
+        with lock:
+            yield domain
+        return
+    raise RuntimeError(f"every automatic DDS domain {AUTO_DOMAINS} is held by another run: set ROS_DOMAIN_ID")
+
+
 def start_graph(spec: RunSpec, launch_script: Path, log) -> subprocess.Popen:
-    """Start the graph through scripts/launch.sh in a session of its own; its output goes to ``log``."""
+    """Start the graph through scripts/launch.sh in a session of its own; its output goes to ``log``.
+
+    Its DDS domain is ``spec.domain_id`` (see :func:`reserved_domain`), else the caller's; named in the log."""
     spec.out.mkdir(parents=True, exist_ok=True)
     params = ros_parameter_file(spec, spec.out / "graph_params.yaml")
     command = [str(launch_script), "--params", str(params), "--out", str(spec.out), "--fleets", str(spec.fleets)]
@@ -198,6 +232,8 @@ def start_graph(spec: RunSpec, launch_script: Path, log) -> subprocess.Popen:
     env = dict(os.environ)
     if spec.domain_id is not None:
         env["ROS_DOMAIN_ID"] = str(spec.domain_id)
+    log.write(f"[rampgame] graph on ROS_DOMAIN_ID={env.get('ROS_DOMAIN_ID', 0)}\n")
+    log.flush()
     # with the dashboard, the graph's standard error (the dashboard's line) stays on the terminal
     return subprocess.Popen(command, stdout=log, stderr=None if spec.dashboard else subprocess.STDOUT, env=env,
                             start_new_session=True)
@@ -213,8 +249,8 @@ def run_ros_mode(spec: RunSpec, launch_script: Path) -> dict:
     """The graph as separate processes through scripts/launch.sh, then metrics from its outputs."""
     start = time.monotonic()
     spec.out.mkdir(parents=True, exist_ok=True)
-    with open(spec.out / "graph.log", "w") as log:
-        process = start_graph(spec, launch_script, log)
+    with reserved_domain(spec) as domain, open(spec.out / "graph.log", "w") as log:
+        process = start_graph(dataclasses.replace(spec, domain_id=domain), launch_script, log)
         try:
             code = process.wait()
         except KeyboardInterrupt:

@@ -79,7 +79,7 @@ def row_of(metrics: dict, demand: float, penetration: float, seed: int, folder: 
     }
 
 
-def _one(spec: SweepSpec, cell: tuple[float, float, int], domain: int) -> dict:
+def _one(spec: SweepSpec, cell: tuple[float, float, int]) -> dict:
     demand, penetration, seed = cell
     folder = run_dir(spec.out, demand, penetration, seed)
     metrics_file = folder / "metrics.json"
@@ -88,7 +88,8 @@ def _one(spec: SweepSpec, cell: tuple[float, float, int], domain: int) -> dict:
         command = [sys.executable, "-m", "rampgame_bringup.cli", "run",
                    "--demand", f"{demand:g}", "--penetration", f"{penetration:g}", "--seed", str(seed),
                    "--duration", f"{spec.duration:g}", "--mode", spec.mode, "--out", str(folder), *spec.extra_args]
-        env = {**os.environ, "ROS_DOMAIN_ID": str(domain)}
+        # no ROS_DOMAIN_ID: each run reserves a free domain of its own (runner.reserved_domain)
+        env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
         with open(folder / "run.log", "w") as log:
             code = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, env=env, check=False).returncode
         if code != 0 or not metrics_file.exists():
@@ -103,7 +104,7 @@ def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
     spec.out.mkdir(parents=True, exist_ok=True)
     rows, start = [], time.monotonic()
     with ThreadPoolExecutor(max_workers=spec.jobs) as pool:
-        futures = {pool.submit(_one, spec, cell, 20 + i % 200): cell for i, cell in enumerate(cells)}
+        futures = {pool.submit(_one, spec, cell): cell for cell in cells}
         for done, future in enumerate(as_completed(futures), start=1):
             row = future.result()
             rows.append(row)

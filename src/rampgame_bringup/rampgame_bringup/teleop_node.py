@@ -1,7 +1,7 @@
 """The ``teleop`` node: a person drives one vehicle from the terminal (keys in rampgame_bringup.driving).
 
-Publishes DriverInput on /driver_input at every key press (and once a second, so a bridge
-that starts later still gets the held input) and shows the vehicle's speed and lane from
+Publishes DriverInput on /driver_input at every key press (and, after the first key, once a
+second, so that the held input survives a lost message; before the first key SUMO drives) and shows the vehicle's speed and lane from
 /legacy_states. The bridge must name the same vehicle in ``scenario.bridge.human_vehicle``
 and should run with ``scenario.bridge.realtime: true`` (scripts/drive.sh does both).
 """
@@ -37,13 +37,14 @@ class TeleopNode(Node):
         self.pedals = Pedals(step=float(self.get_parameter("acceleration_step").value))
         self.done = False
         self.run_finished = False
+        self.pressed = False  # until the first key, SUMO's driver model drives the vehicle
         self._fd, self._out = key_fd, out
         self._state = "waiting for the vehicle to enter"
         self._pub = self.create_publisher(DriverInput, TOPIC_DRIVER_INPUT, INPUT_QOS)
         self.create_subscription(VehicleStates, TOPIC_LEGACY_STATES, self._on_states, STEP_QOS)
         self.create_subscription(RunStatus, TOPIC_RUN_STATUS, self._on_status, STEP_QOS)
         self.create_timer(0.02, self._read_keys)
-        self.create_timer(1.0, lambda: self._publish(0))
+        self.create_timer(1.0, self._heartbeat)
         self.create_timer(0.2, self._show)
         print(f"driving {self.vehicle_id}: {HELP}", file=out, flush=True)
 
@@ -58,7 +59,12 @@ class TeleopNode(Node):
                 if result is None:
                     self.done = True
                     return
+                self.pressed = True
                 self._publish(result[1])
+
+    def _heartbeat(self) -> None:
+        if self.pressed:
+            self._publish(0)
 
     def _publish(self, lane_change: int) -> None:
         msg = DriverInput(vehicle_id=self.vehicle_id, acceleration=self.pedals.acceleration, lane_change=lane_change)
