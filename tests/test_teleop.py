@@ -88,3 +88,24 @@ def test_keys_drive_the_human_vehicle_in_the_recorded_states(ros_context, tmp_pa
     # braking was held at -4 m/s^2: speed falls by 0.08 m/s per step while braking
     drops = [round(after[i][0] - after[i + 1][0], 6) for i in range(len(after) - 1)]
     assert drops.count(0.08) > 20
+
+
+def test_a_lane_change_survives_a_newer_input_within_one_step(tmp_path):
+    from sumo_bridge.core import BridgeCore, DriverInput
+
+    scenario = ScenarioConfig().replace("demand", flow_veh_per_h=1400.0, duration=30.0, penetration=0.0, seed=4)
+    human = next(d for d in departures(scenario.demand, 2) if d.origin == ORIGIN_MAINLINE and d.depart_lane == 0)
+    core = BridgeCore(scenario.replace("bridge", human_vehicle=human.vehicle_id), tmp_path)
+    try:
+        while human.vehicle_id not in core.current.ids:
+            core.advance([])
+        # "a" then "w" pressed within one step: the second input must not cancel the lane change
+        core.drive_human(DriverInput(0.0, 1))
+        core.drive_human(DriverInput(1.0, 0))
+        for _ in range(10):
+            core.advance([])
+        i = core.current.index()[human.vehicle_id]
+        assert core.current.lane[i] == 1
+        assert core.counters.human_steps == 10
+    finally:
+        core.close()

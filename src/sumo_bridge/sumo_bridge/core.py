@@ -148,8 +148,10 @@ class BridgeCore:
         self.current = self._step_data(0, 0.0, (), (), set(), ())
 
     def drive_human(self, driver_input: DriverInput) -> None:
-        """Take a person's input for the human-driven vehicle (applied from the next step on)."""
-        self._driver_input = driver_input
+        """Take a person's input for the human-driven vehicle (applied from the next step on); a lane
+        change asked for and not yet performed survives a newer input without one."""
+        pending = self._driver_input.lane_change if self._driver_input is not None else 0
+        self._driver_input = dataclasses.replace(driver_input, lane_change=driver_input.lane_change or pending)
 
     # -- stepping ---------------------------------------------------------------------
     def check(self, command: Command) -> str | None:
