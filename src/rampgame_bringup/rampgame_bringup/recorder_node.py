@@ -51,8 +51,9 @@ class StatesPairer:
         self.observed: set[int] = set()
 
     def missing_steps(self) -> int:
-        """Steps between the first and the last observed one that never became a complete pair."""
-        return (max(self.observed) - min(self.observed) + 1 - len(self.observed)) if self.observed else 0
+        """Steps from step 0 (every run starts there) to the last observed one that never became a
+        complete pair: a recorder that joined late or fell behind shows here."""
+        return (max(self.observed) + 1 - len(self.observed)) if self.observed else 0
 
     def add(self, topic: str, msg: VehicleStates) -> None:
         parts = self._pending.setdefault(msg.step, {})

@@ -25,6 +25,7 @@ import rclpy
 from rampgame_msgs.msg import (CavCommands, DriverInput, RadarDetections, RunStatus, ScenarioInfo, StepInfo,
                                VehicleStates)
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, SetParametersResult
+from rclpy.duration import Duration
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
@@ -41,6 +42,7 @@ from sumo_bridge.scenario import ScenarioConfig
 
 NO_LANE_CHANGE = CavCommands.NO_LANE_CHANGE
 FREE_RUN_BURST = 200  # steps advanced per timer tick while no CAV is active
+FINISH_ACK_TIMEOUT_S = 10.0
 
 
 def vehicle_states(data: StepData, mask, frame_id: str = "merge") -> VehicleStates:
@@ -203,8 +205,12 @@ class SumoBridgeNode(Node):
 
     def _start_when_agents_ready(self) -> None:
         hosts = self._agent_hosts
-        ready = (self.count_subscribers(TOPIC_STEP) >= hosts and self.count_publishers(TOPIC_COMMANDS) >= hosts
-                 and self.count_subscribers(TOPIC_LEGACY_STATES) >= self._observers)
+        # matched readers of our own writers, not just discovered nodes: a sample published before a
+        # reader is matched is lost to it (the fleets read /cav_states too, the observers both state topics)
+        ready = (self._pub_step.get_subscription_count() >= hosts and self.count_publishers(TOPIC_COMMANDS) >= hosts
+                 and self._pub_cavs.get_subscription_count() >= hosts + self._observers
+                 and self._pub_legacy.get_subscription_count() >= self._observers
+                 and self._pub_status.get_subscription_count() >= hosts + self._observers)
         if not ready and time.monotonic() < self._startup_deadline:
             return
         if not ready:
@@ -283,6 +289,10 @@ class SumoBridgeNode(Node):
         self._timer.cancel()
         self.core.close()
         self._pub_status.publish(self._status(finished=True))
+        # the last status ends the fleets and the recorder: make sure it reached them before we exit
+        if not self._pub_status.wait_for_all_acked(Duration(seconds=FINISH_ACK_TIMEOUT_S)):
+            self.get_logger().warning(f"not every subscriber acknowledged the final /run_status within "
+                                      f"{FINISH_ACK_TIMEOUT_S} s")
         summary = {"steps": self.core.current.step, "sim_time_s": self.core.current.time,
                    "truncated": self.core.truncated, **vars(self.core.counters)}
         (self.output_dir / "bridge_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
