@@ -99,6 +99,12 @@ def test_markers_reach_the_bag_through_the_graph(recorded_run):
     assert {"vehicles", "labels", "games"} <= kinds
     assert all(a.markers[0].action == Marker.DELETEALL for a in arrays)
     assert all(m.header.frame_id == "map" for a in arrays for m in a.markers)
+    # what Foxglove needs to decode the topic: the schema in ros2msg form, Marker's definition included
+    from rosbags.rosbag2 import Reader
+    with Reader(bag) as reader:
+        (connection,) = [c for c in reader.connections if c.topic == TOPIC_MARKERS]
+    assert connection.msgtype == "visualization_msgs/msg/MarkerArray" and connection.msgdef.format.name == "MSG"
+    assert "MSG: visualization_msgs/Marker\n" in connection.msgdef.data
 
 
 def test_time_space_and_merge_figures_from_the_bag(recorded_run, tmp_path, capsys):
