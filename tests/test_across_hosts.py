@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import shutil
 import subprocess
 import uuid
 import xml.etree.ElementTree as ET
@@ -33,6 +34,8 @@ def _must(result: subprocess.CompletedProcess) -> None:
 
 @pytest.fixture
 def two_hosts():
+    if shutil.which("ip") is None:
+        pytest.skip("the ip command (iproute2) is not installed")
     tag = uuid.uuid4().hex[:6]
     hosts = (f"rg_a_{tag}", f"rg_b_{tag}")
     created = []
