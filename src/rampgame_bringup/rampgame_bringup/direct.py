@@ -55,7 +55,8 @@ class DirectAgents:
             detections = detections_from_arrays(track_ids, lanes, distances, range_rates, lengths, firsts[c], counts[c])
             result = agent.step(data.step, ego, detections, tuple(inbox.get(vehicle_id, ())))
             d = result.decision
-            commands.append(Command(data.step, vehicle_id, d.acceleration, d.target_lane, int(d.role)))
+            commands.append(Command(data.step, vehicle_id, d.acceleration, d.target_lane, int(d.role),
+                                    signal_lane=d.signal_lane))
             for m in result.sent:
                 self._in_flight[(m.recipient, m.sender, int(m.kind), data.step)] = m
                 declared.append((m.sender, m.recipient, int(m.kind)))

@@ -253,6 +253,7 @@ class CavFleetNode(Node):
             commands.acceleration.append(d.acceleration)
             commands.target_lane.append(CavCommands.NO_LANE_CHANGE if d.target_lane is None else d.target_lane)
             commands.role.append(int(d.role))
+            commands.signal_lane.append(CavCommands.NO_LANE_CHANGE if d.signal_lane is None else d.signal_lane)
             for m in result.sent:
                 _append_v2v(invitations if m.kind == V2VKind.INVITATION else responses, m)
                 commands.v2v_sender.append(m.sender)

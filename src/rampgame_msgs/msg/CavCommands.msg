@@ -12,6 +12,8 @@ string[] vehicle_id             # commanded CAV
 float64[] acceleration          # m/s^2, held during the next step (the bridge clamps to [-5, 3])
 int8[] target_lane              # logical lane to change into, or NO_LANE_CHANGE
 uint8[] role                    # ROLE_* below, the CAV's current role (for logs and live view)
+int8[] signal_lane              # logical lane the CAV signals it wants (blinker) without changing
+                                # into it yet, or NO_LANE_CHANGE; may be left empty (no signals)
 
 # V2V declared as sent at step k (one entry per message)
 string[] v2v_sender

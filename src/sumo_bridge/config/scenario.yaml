@@ -65,3 +65,4 @@
     scenario.bridge.end_time: 0.0
     scenario.bridge.max_time: 7200.0
     scenario.bridge.human_vehicle: ''
+    scenario.bridge.humans_yield_to_cavs: true

@@ -104,9 +104,11 @@ def step_info(data: StepData, step_length: float) -> StepInfo:
 def commands_from(msg: CavCommands) -> tuple[list[Command], list[tuple[str, str, int]]]:
     """Commands and V2V declarations of one CavCommands batch (ragged arrays are cut short)."""
     n = min(len(msg.vehicle_id), len(msg.acceleration), len(msg.target_lane), len(msg.role))
+    signals = [None if lane == NO_LANE_CHANGE else int(lane) for lane in msg.signal_lane[:n]]
+    signals += [None] * (n - len(signals))
     commands = [Command(msg.step, msg.vehicle_id[i], float(msg.acceleration[i]),
                         None if msg.target_lane[i] == NO_LANE_CHANGE else int(msg.target_lane[i]), int(msg.role[i]),
-                        msg.host)
+                        msg.host, signals[i])
                 for i in range(n)]
     m = min(len(msg.v2v_sender), len(msg.v2v_recipient), len(msg.v2v_kind))
     declared = [(msg.v2v_sender[i], msg.v2v_recipient[i], int(msg.v2v_kind[i])) for i in range(m)]

@@ -43,6 +43,7 @@ class Command:
     target_lane: int | None     # logical lane, or None
     role: int = 0               # CavCommands.ROLE_*, for the live view
     host: str = ""              # the agent host that sent it (CavCommands.host)
+    signal_lane: int | None = None  # logical lane the CAV signals it wants (its blinker), or None
 
 
 @dataclass(frozen=True, slots=True)
@@ -71,6 +72,9 @@ class RunCounters:
     invalid_lane_changes: int = 0
     controlled_steps: int = 0
     human_steps: int = 0            # steps the human-driven vehicle was driven by its person's input
+    signalled_steps: int = 0        # CAV-steps whose merge wish SUMO's drivers could see
+    uncommanded_lane_changes: int = 0  # lane changes of a commanded vehicle that its command did not ask for
+    speed_mismatches: int = 0       # commanded vehicle-steps whose end speed differs from the command
 
 
 @dataclass(frozen=True)
@@ -141,11 +145,14 @@ class BridgeCore:
         self._controlled: set[str] = set()
         self._lease: dict[str, str] = {}  # CAV -> the host whose command drove it in the last step
         self._braking_hard: set[str] = set()
+        self._signalling: set[str] = set()            # controlled CAVs whose merge wish SUMO shows
+        self._held: dict[str, tuple[int, float, bool]] = {}  # vehicle -> (lane, end speed, lane change asked)
         self._seen_collisions: set[tuple[str, str]] = set()
         self._samples: dict[str, VehicleSample] = {}
         self.human_vehicle = scenario.bridge.human_vehicle
         self._driver_input: DriverInput | None = None  # SUMO drives the human's vehicle until the first input
         self.current = self._step_data(0, 0.0, (), (), set(), ())
+        self._index = self.current.index()
 
     def drive_human(self, driver_input: DriverInput) -> None:
         """Take a person's input for the human-driven vehicle (applied from the next step on); a lane
@@ -192,8 +199,7 @@ class BridgeCore:
                 self._apply(command)
         if self._driver_input is not None and self.human_vehicle in self._samples:
             self._drive_human()
-        positions = {vid: (float(self.current.x[i]), float(self.current.y[i]))
-                     for vid, i in self.current.index().items()}
+        positions = {vid: (float(self.current.x[i]), float(self.current.y[i])) for vid, i in self._index.items()}
         self.channel.submit(self.current.step, list(declared_v2v), positions, set(self.current.active_cavs))
         self._step_sumo()
         return outcome
@@ -210,6 +216,7 @@ class BridgeCore:
             if lane_index is None:
                 self.counters.invalid_lane_changes += 1
         self._hold(command.vehicle_id, sample, a, lane_index)
+        self._signal(command, sample, lane_index is None)
         self.counters.controlled_steps += 1
         if self.scenario.bridge.gui:
             self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[0]))
@@ -224,6 +231,53 @@ class BridgeCore:
         a = min(vehicles.accel, max(-vehicles.decel, acceleration))
         end_speed = min(vehicles.max_speed, max(0.0, sample.speed + a * self.scenario.bridge.step_length))
         self.sim.command(vehicle_id, end_speed, lane_index)
+        self._held[vehicle_id] = (self.frame.logical_lane(sample.edge, sample.lane_index), end_speed,
+                                  lane_index is not None)
+
+    def _signal(self, command: Command, sample: VehicleSample, may_signal: bool) -> None:
+        """Show the CAV's signalled wish to SUMO's drivers while SUMO cannot act on it itself.
+
+        SUMO's LC2013 informs the target lane's follower (which then slows down, follows the CAV or moves
+        over, as for any human) only while the change is blocked, and performs it as soon as its gap
+        test passes: the CAV would no longer be moved by its strategy alone. So the wish is shown only
+        while that test cannot pass at the next step (:meth:`_follower_cannot_stop`). With
+        ``bridge.humans_yield_to_cavs`` off, no wish, or a lane change commanded now, the CAV is silent."""
+        vehicle_id = command.vehicle_id
+        on = False
+        if may_signal and command.signal_lane is not None and self.scenario.bridge.humans_yield_to_cavs:
+            on = self._follower_cannot_stop(vehicle_id, command.signal_lane)
+        if on != (vehicle_id in self._signalling):
+            self.sim.signal(vehicle_id, on)
+            if on:
+                self._signalling.add(vehicle_id)
+            else:
+                self._signalling.discard(vehicle_id)
+        self.counters.signalled_steps += on
+
+    def _follower_cannot_stop(self, vehicle_id: str, lane: int) -> bool:
+        """Whether the nearest vehicle behind the CAV's front in logical ``lane`` could not stop behind the
+        CAV even at its full deceleration, after the next step whatever it does in that step.
+
+        SUMO's gap test for the CAV's change then fails for sure: it asks the follower for at least
+        ``minGap + (v_f^2 - v^2) / (2 decel)`` behind the CAV (its secure gap with the follower braking as
+        hard as it may; LC2013 never asks less). Bounds over the step: the CAV ends at its commanded
+        speed, the follower brakes at most at its emergency deceleration; 0.5 m covers SUMO's discrete
+        brake distance. Only while both are on the merging zone's edge, where SUMO pairs them directly."""
+        data, vehicles = self.current, self.scenario.vehicles
+        i = self._index[vehicle_id]
+        candidates = np.flatnonzero((data.lane == lane) & (data.s <= data.s[i]))
+        if len(candidates) == 0:
+            return False
+        f = candidates[np.argmax(data.s[candidates])]
+        if data.s[i] - data.length[i] < 0.0 or data.s[f] < 0.0:
+            return False  # either one (partly) upstream of the merging zone: SUMO may not pair them
+        dt = self.scenario.bridge.step_length
+        end_speed = self._held[vehicle_id][1]
+        follower_speed = max(0.0, data.speed[f] - vehicles.emergency_decel * dt)
+        gap = data.s[i] - data.length[i] - data.s[f] - vehicles.min_gap
+        gap += max(0.0, (0.5 * (data.speed[i] + end_speed) - follower_speed) * dt)
+        needed = (follower_speed ** 2 - end_speed ** 2) / (2.0 * vehicles.decel) - 0.5
+        return bool(gap < max(0.0, needed))
 
     def _drive_human(self) -> None:
         sample = self._samples[self.human_vehicle]
@@ -250,6 +304,7 @@ class BridgeCore:
         if vehicle_id in self._controlled:
             self.sim.release_control(vehicle_id)
             self._controlled.discard(vehicle_id)
+            self._signalling.discard(vehicle_id)
             if self.scenario.bridge.gui:
                 self.sim.set_color(vehicle_id, FALLBACK_COLOR)
 
@@ -266,9 +321,11 @@ class BridgeCore:
         c.teleports += len(counts.teleported)
         c.cav_teleports += sum(v in self._cav_ids for v in counts.teleported)
         self._controlled.difference_update(counts.arrived)
+        self._signalling.difference_update(counts.arrived)
         for vehicle_id in counts.arrived:
             self._lease.pop(vehicle_id, None)
         self._samples = self.sim.vehicles()
+        self._check_held()
         step = self.current.step + 1
         cavs_present = {vid for vid in self._samples if vid in self._cav_ids}
         entered = tuple(v for v in counts.departed if v in self._cav_ids)
@@ -278,8 +335,23 @@ class BridgeCore:
         left = tuple(v for v in counts.arrived if v in self._cav_ids)
         self.current = self._step_data(step, counts.time, entered, left, cavs_present,
                                        tuple(self.channel.due(step, cavs_present)))
+        self._index = self.current.index()
         self._count_emergency_brakes()
         self._update_finished(counts.time, counts.min_expected)
+
+    def _check_held(self) -> None:
+        """Count held vehicles that SUMO moved otherwise than commanded (lane or end speed)."""
+        for vehicle_id, (lane, end_speed, lane_change) in self._held.items():
+            sample = self._samples.get(vehicle_id)
+            if sample is None:
+                continue
+            if not lane_change and self.frame.logical_lane(sample.edge, sample.lane_index) != lane:
+                self.counters.uncommanded_lane_changes += 1
+                LOG.warning("SUMO changed the lane of commanded vehicle %s (signalling: %s)", vehicle_id,
+                            vehicle_id in self._signalling)
+            if sample.speed != end_speed:
+                self.counters.speed_mismatches += 1
+        self._held.clear()
 
     def _count_emergency_brakes(self) -> None:
         data = self.current

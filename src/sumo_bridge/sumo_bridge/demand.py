@@ -174,6 +174,17 @@ def driver_type_parameters(spec: DemandSpec) -> list[dict[str, float]]:
             for _ in range(spec.driver_types)]
 
 
+def cav_lane_change_parameters(spec: DemandSpec) -> dict[str, float]:
+    """SUMO's LC2013 parameters of the CAV type: the middle of the human drivers' ranges.
+
+    They never move a commanded CAV: they decide how its signalled merge reads to SUMO's drivers
+    (``lcAssertive`` scales the gap SUMO's test asks for before the wish stops being "blocked") and
+    how SUMO drives it in fallback, so a CAV stands in SUMO's driver model as an average human does."""
+    d = spec.drivers
+    return {name: round((low + high) / 2.0, 4) for name, (low, high) in
+            (("lcCooperative", d.lc_cooperative), ("lcAssertive", d.lc_assertive), ("lcImpatience", d.lc_impatience))}
+
+
 def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departure], speed_limit: float,
                routes: Routes) -> str:
     """The SUMO route file: driver vTypes, the CAV vType, two routes and every vehicle.
@@ -186,7 +197,7 @@ def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departu
               f'minGap="{v.min_gap}" maxSpeed="{v.max_speed}" length="{v.length}" '
               f'emissionClass="{v.emission_class}" carFollowModel="Krauss" laneChangeModel="LC2013"')
     types = {f"driver{k}": params for k, params in enumerate(driver_type_parameters(spec))}
-    types[CAV_TYPE] = {"speedFactor": 1.0, "sigma": 0.0}
+    types[CAV_TYPE] = {"speedFactor": 1.0, "sigma": 0.0, **cav_lane_change_parameters(spec)}
     types[HUMAN_TYPE] = {"speedFactor": 1.0, "sigma": 0.0}
     lines = ["<routes>"]
     for type_id, params in types.items():

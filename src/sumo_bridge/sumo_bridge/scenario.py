@@ -71,6 +71,7 @@ class BridgeConfig:
     end_time: float = 0.0              # s; 0: run until the demand is served and the network empty
     max_time: float = 7200.0           # s; hard stop even if vehicles remain (reported)
     human_vehicle: str = ""            # a vehicle of the demand that a person drives (/driver_input), or ""
+    humans_yield_to_cavs: bool = True  # SUMO's drivers see a CAV's signalled merge as a human's (the paper)
 
     def __post_init__(self) -> None:
         if not 0.001 <= self.step_length <= 1.0:

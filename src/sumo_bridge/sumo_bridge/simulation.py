@@ -6,6 +6,13 @@ imports libsumo. CAV control: SUMO's safety checks and autonomous lane changes a
 off for a controlled vehicle, and a commanded acceleration ``a`` is applied as the speed
 ``v + a dt`` for exactly the next step; releasing a vehicle hands it back to SUMO's own
 driver model (Krauss, LC2013).
+
+Signalling: SUMO's drivers make room for a vehicle whose own LC2013 model announces a blocked
+strategic lane change (MSLCM_LC2013 ``informFollower`` / ``informLeader``, and the target lane's
+``lastBlocked`` vehicle that followers slow down for); a vehicle with lane-change mode 0 never
+announces. While a controlled vehicle signals, its mode keeps SUMO's strategic wish (bits 0-1 =
+1) and nothing else. SUMO would also *execute* that wish once its own gap test passes, so the
+owner switches the signal on only while that test cannot pass (see ``BridgeCore._signal``).
 """
 
 from __future__ import annotations
@@ -20,6 +27,7 @@ DEFAULT_SPEED_MODE = 31          # SUMO's default: every safety check on
 DEFAULT_LANE_CHANGE_MODE = 1621  # SUMO's default autonomous lane changing
 CONTROLLED_SPEED_MODE = 0        # no checks: the strategy alone keeps the CAV safe
 CONTROLLED_LANE_CHANGE_MODE = 0  # no autonomous changes, TraCI requests without safety checks
+SIGNALLING_LANE_CHANGE_MODE = 1  # as above, but SUMO's strategic wish is kept: its drivers see it
 
 
 @dataclass(frozen=True)
@@ -165,6 +173,11 @@ class SumoSimulation:
         self._api.vehicle.setSpeed(vehicle_id, -1.0)
         self._api.vehicle.setSpeedMode(vehicle_id, DEFAULT_SPEED_MODE)
         self._api.vehicle.setLaneChangeMode(vehicle_id, DEFAULT_LANE_CHANGE_MODE)
+
+    def signal(self, vehicle_id: str, on: bool) -> None:
+        """Switch a controlled vehicle's strategic lane-change announcement on or off."""
+        self._api.vehicle.setLaneChangeMode(vehicle_id, SIGNALLING_LANE_CHANGE_MODE if on
+                                            else CONTROLLED_LANE_CHANGE_MODE)
 
     def command(self, vehicle_id: str, end_speed: float, lane_index: int | None) -> None:
         """Reach ``end_speed`` at the end of the next step (speed mode 0: exactly), change lanes if asked."""

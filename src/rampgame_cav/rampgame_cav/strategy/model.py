@@ -190,3 +190,4 @@ class Decision:
     role: Role = Role.FREE
     outgoing: tuple[OutgoingV2V, ...] = ()
     games: tuple[GameRecord, ...] = ()
+    signal_lane: int | None = None      # lane the ego signals it wants (blinker on) without changing yet
