@@ -12,7 +12,8 @@ from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_accel
                                              speed_tracking_acceleration, stop_before_acceleration)
 from rampgame_cav.strategy.costs import cost_mainline, cost_ramp, mobility, predicted, risk_1, risk_d2e, ttc_predict
 from rampgame_cav.strategy.game import cost_table, solve_cooperative, solve_non_cooperative
-from rampgame_cav.strategy.model import Role
+from rampgame_cav.strategy.lanes import can_stop_behind, is_lane_change_safe
+from rampgame_cav.strategy.model import LANE_RAMP, Detection, EgoState, Origin, Role
 
 CFG = StrategyConfig()  # k = 0.5, gamma = 2.5, t_g = 1 s, min gap 5 m, t_h = 3 s, horizon 1 s
 
@@ -192,3 +193,22 @@ def test_eq10_ties_go_downstream_then_by_id():
     assert solve_cooperative("b", "a", 0.0, 10.0, 0.5, 0.5, 0.5, 0.5) == Role.FOLLOWER
     assert solve_cooperative("a", "b", 0.0, 0.0, 0.5, 0.5, 0.5, 0.5) == Role.LEADER
     assert solve_cooperative("b", "a", 0.0, 0.0, 0.5, 0.5, 0.5, 0.5) == Role.FOLLOWER
+
+
+def test_a_follower_that_can_brake_comfortably_behind_the_ego():
+    cfg = StrategyConfig()  # min gap 5 m, comfortable deceleration 3 m/s^2
+    # 10 m/s behind a standing ego: 5 + 100 / 6 = 21.67 m
+    assert can_stop_behind(cfg, 21.7, 10.0, 0.0) and not can_stop_behind(cfg, 21.6, 10.0, 0.0)
+    # 10 m/s behind an ego at 8 m/s: 5 + (100 - 64) / 6 = 11 m; a slower follower needs only the min gap
+    assert can_stop_behind(cfg, 11.0, 10.0, 8.0) and not can_stop_behind(cfg, 10.9, 10.0, 8.0)
+    assert can_stop_behind(cfg, 5.0, 3.0, 8.0) and not can_stop_behind(cfg, 4.9, 3.0, 8.0)
+
+
+def test_a_committing_ramp_vehicle_asks_the_follower_to_brake_not_for_a_ttc():
+    cfg = StrategyConfig()
+    ego = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 85.0, 0.0, 0.0, 5.0)
+    follower = Detection("main.1", 0, -30.0, 10.0, 5.0)  # 25 m bumper gap, closing at 10 m/s: TTC 2.5 s < 4 s
+    assert not is_lane_change_safe(cfg, ego, (follower,), 0)
+    assert is_lane_change_safe(cfg, ego, (follower,), 0, committing=True)  # 25 >= 21.67
+    closer = Detection("main.1", 0, -26.0, 10.0, 5.0)  # 21 m < 21.67
+    assert not is_lane_change_safe(cfg, ego, (closer,), 0, committing=True)

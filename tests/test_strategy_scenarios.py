@@ -43,10 +43,12 @@ def test_two_cavs_arriving_together_agree_and_merge_safely():
 
 
 def test_ramp_cav_plays_table_1_against_a_legacy_vehicle():
-    # a faster legacy vehicle 10 m ahead of the ramp CAV: leading would need an overtaking
-    # (negative predicted gap, cost 1.29); following costs 0.81 -> the CAV yields
+    # a faster legacy vehicle 10 m ahead of the ramp CAV, assumed to keep its speed whatever the CAV
+    # does ("constant_speed"): leading would need an overtaking (negative predicted gap, cost 1.29);
+    # following costs 0.81 -> the CAV yields
     world = World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -80.0, 18.0, True),
-                   Vehicle("main.1", Origin.MAINLINE, 0, -70.0, 20.0, False)], geometry=ONE_LANE)
+                   Vehicle("main.1", Origin.MAINLINE, 0, -70.0, 20.0, False)], geometry=ONE_LANE,
+                  config=StrategyConfig(legacy_competitor_model="constant_speed"))
     world.run(0.5)
     records = [g for _, ego, g in world.games if ego == "ramp.1"]
     assert records and all(g.game_type == GameType.NON_COOPERATIVE for g in records)
@@ -135,3 +137,33 @@ def test_platoon_of_ten_is_stable_and_string_stable():
     # stability: everybody back at the desired speed and gap, nobody closer than the minimum gap
     assert all(abs(v.speed - 20.0) < 0.05 for v in world.vehicles)
     assert min_gap > cfg.min_gap
+
+
+def test_a_legacy_competitor_is_assumed_to_take_the_complementary_role_by_default():
+    # Table 1: in the cell where the ego leads, the competitor follows. By default a legacy competitor
+    # is predicted there with Eq. 1 behind the ego (here 10 m ahead, 2 m/s faster: Eq. 1 asks it for
+    # -0.5 (35 + 2.5 * 2) = -20, clamped to -5 m/s^2), so leading costs the ego less than following.
+    ego = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, -80.0, 18.0, 0.0, 5.0)
+    legacy = Detection("main.1", 0, 10.0, 2.0, 5.0)
+    paper = GameTheoryStrategy().decide(Observation(0, ego, (legacy,), geometry=ONE_LANE)).games[0]
+    constant = GameTheoryStrategy(StrategyConfig(legacy_competitor_model="constant_speed")).decide(
+        Observation(0, ego, (legacy,), geometry=ONE_LANE)).games[0]
+    assert paper.ego_cost_follow == constant.ego_cost_follow  # the competitor's lead is constant speed in both
+    assert paper.ego_cost_lead < constant.ego_cost_lead
+    assert paper.role == Role.LEADER and constant.role == Role.FOLLOWER
+
+
+def test_a_ramp_cav_signals_its_merge_until_it_makes_it():
+    strategy = GameTheoryStrategy()
+    follower = Detection("main.1", 0, -6.0, 0.0, 5.0)  # 1 m bumper gap behind: no room yet
+    waiting = strategy.decide(Observation(0, EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 40.0, 10.0, 0.0, 5.0),
+                                          (follower,)))
+    assert waiting.target_lane is None and waiting.signal_lane == 0
+    upstream = GameTheoryStrategy().decide(Observation(0, EgoState("ramp.1", Origin.RAMP, LANE_RAMP, -40.0, 10.0,
+                                                                   0.0, 5.0)))
+    assert upstream.signal_lane is None  # on the ramp itself there is no lane to change into yet
+    free = GameTheoryStrategy()
+    decisions = [free.decide(Observation(k, EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 40.0, 10.0, 0.0, 5.0)))
+                 for k in range(StrategyConfig().lane_change_confirm_steps)]
+    assert decisions[-1].target_lane == 0 and decisions[-1].signal_lane is None
+    assert all(d.signal_lane == 0 for d in decisions[:-1])

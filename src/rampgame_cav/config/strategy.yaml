@@ -20,7 +20,7 @@
       cost_horizon: 1.0
       speed_floor: 1.0
       d2e_mode: "predicted"
-      legacy_competitor_model: "constant_speed"
+      legacy_competitor_model: "complementary"
       lane_change_min_gap: 5.0
       lane_change_time_gap: 0.5
       lane_change_min_ttc: 4.0

@@ -46,7 +46,7 @@ class StrategyConfig:
     cost_horizon: float = 1.0            # s, the Delta t over which an action's outcome is predicted
     speed_floor: float = 1.0             # m/s, lower bound of speeds used as divisors
     d2e_mode: str = "predicted"          # Eq. 5 on the predicted ("predicted") or present state ("current")
-    legacy_competitor_model: str = "constant_speed"  # what a legacy competitor is assumed to do
+    legacy_competitor_model: str = "complementary"  # a legacy competitor's assumed reply (Table 1; algorithm.md #7)
     # lane changes (conflict avoidance and merging)
     lane_change_min_gap: float = 5.0     # m, minimum gap to the target lane's leader and follower
     lane_change_time_gap: float = 0.5    # s, the gap must also exceed this times the follower's speed

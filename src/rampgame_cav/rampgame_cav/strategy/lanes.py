@@ -33,9 +33,20 @@ def is_gap_acceptable(config: StrategyConfig, gap: float, follower_speed: float,
     return gap >= required and time_to_collision(gap, closing_speed) >= config.lane_change_min_ttc
 
 
+def can_stop_behind(config: StrategyConfig, gap: float, follower_speed: float, ego_speed: float) -> bool:
+    """A follower ``gap`` m behind (bumper to bumper) can come down to the ego's speed braking at no more
+    than ``comfortable_decel`` and still keep ``lane_change_min_gap``: ``gap >= min_gap + (v_f^2 - v^2) / 2b``."""
+    closing_room = max(0.0, follower_speed ** 2 - ego_speed ** 2) / (2.0 * config.comfortable_decel)
+    return gap >= config.lane_change_min_gap + closing_room
+
+
 def is_lane_change_safe(config: StrategyConfig, ego: EgoState, detections: tuple[Detection, ...],
-                        target_lane: int) -> bool:
-    """Gap and TTC to the target lane's leader and follower both acceptable (Module 2's test)."""
+                        target_lane: int, committing: bool = False) -> bool:
+    """Gap and TTC to the target lane's leader and follower both acceptable (Module 2's test).
+
+    ``committing`` (a ramp vehicle that must otherwise stop at the end of the merging zone): the
+    follower need only be able to brake comfortably behind the ego (:func:`can_stop_behind`) instead
+    of meeting the TTC bound, as a human merging from a standstill expects the car behind to let it in."""
     leader, follower = neighbours(detections, target_lane)
     if leader is not None:
         gap = leader.distance - leader.length
@@ -44,6 +55,8 @@ def is_lane_change_safe(config: StrategyConfig, ego: EgoState, detections: tuple
     if follower is not None:
         gap = -follower.distance - ego.length
         follower_speed = max(0.0, ego.speed + follower.range_rate)
+        if committing:
+            return can_stop_behind(config, gap, follower_speed, ego.speed)
         if not is_gap_acceptable(config, gap, follower_speed, follower.range_rate):
             return False
     return True

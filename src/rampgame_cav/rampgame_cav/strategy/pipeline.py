@@ -99,28 +99,35 @@ class GameTheoryStrategy:
         outgoing.extend(_responses(observation, playing))
 
         # Module 6: merge when the gap is safe, otherwise do not run past the end of the zone
-        target_lane = None
+        # (in the acceleration lane the ego signals its merge until it makes it)
+        target_lane = signal_lane = None
         if is_unmerged_ramp(ego.lane, ego.s, geometry):
-            if ego.s >= 0.0 and self._confirmed_safe(step, ego, detections, 0):
+            zone_end_braking = stop_before_acceleration(cfg, ego.speed, geometry.merge_zone_length - ego.s)
+            committing = zone_end_braking != math.inf
+            if ego.s >= 0.0 and self._confirmed_safe(step, ego, detections, 0, committing):
                 target_lane = 0
                 acceleration = min(acceleration, self._lane_acceleration(ego, detections, 0))
             else:
-                acceleration = min(acceleration, stop_before_acceleration(
-                    cfg, ego.speed, geometry.merge_zone_length - ego.s))
+                signal_lane = 0 if ego.s >= 0.0 else None
+                acceleration = min(acceleration, zone_end_braking)
         role = Role.FREE
         if games:
             role = Role.FOLLOWER if any(g.role == Role.FOLLOWER for g in games) else Role.LEADER
-        return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), tuple(games))
+        return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), tuple(games),
+                        signal_lane)
 
-    def _confirmed_safe(self, step: int, ego: EgoState, detections: tuple[Detection, ...], target: int) -> bool:
+    def _confirmed_safe(self, step: int, ego: EgoState, detections: tuple[Detection, ...], target: int,
+                        committing: bool = False) -> bool:
         """The lane change into ``target`` passed the gap test ``lane_change_confirm_steps`` steps in a row
-        (one radar frame that misses a neighbour is not enough) and the cooldown since the last one is over."""
+        (one radar frame that misses a neighbour is not enough) and the cooldown since the last one is over;
+        ``committing``: see :func:`~rampgame_cav.strategy.lanes.is_lane_change_safe`."""
         cfg = self.config
         if step - self._last_lane_change < cfg.lane_change_cooldown_steps:
             self._safe_streak = (target, 0)
             return False
         lane, streak = self._safe_streak
-        streak = (streak if lane == target else 0) + 1 if is_lane_change_safe(cfg, ego, detections, target) else 0
+        safe = is_lane_change_safe(cfg, ego, detections, target, committing)
+        streak = (streak if lane == target else 0) + 1 if safe else 0
         self._safe_streak = (target, streak)
         return streak >= cfg.lane_change_confirm_steps
 
