@@ -24,6 +24,7 @@ LANE_RAMP = -1
 CLASSES = {0: "mainline", 1: "ramp"}
 STOP_SPEED = 0.1  # m/s
 TTC_LOW = 1.5     # s, counted as a low-TTC vehicle-step
+ZONE_END_REACH = 10.0  # m: an unmerged ramp vehicle this close to the end of the merging zone is "at the end"
 
 
 @dataclass
@@ -50,6 +51,8 @@ class MetricsCollector:
         self.min_ttc = math.inf
         self.low_ttc_steps = 0
         self.steps = 0
+        self._waiting_since: dict[str, int] = {}  # vehicle standing at the zone end -> first step of the wait
+        self.max_zone_end_wait_steps = 0
 
     def observe(self, step: int, ids: Sequence[str], origin: Sequence[int], lane: Sequence[int],
                 s: Sequence[float], speed: Sequence[float]) -> None:
@@ -76,6 +79,11 @@ class MetricsCollector:
             if previous == LANE_RAMP and ln != LANE_RAMP:
                 self.merge_s[vid] = float(s[i])
             self._last_lane[vid] = ln
+            if ln == LANE_RAMP and v < STOP_SPEED and float(s[i]) >= self.merge_zone_length - ZONE_END_REACH:
+                since = self._waiting_since.setdefault(vid, step)
+                self.max_zone_end_wait_steps = max(self.max_zone_end_wait_steps, step - since)
+            else:
+                self._waiting_since.pop(vid, None)
         for o, speeds in per_class.items():
             totals = self._totals[CLASSES[o]]
             totals.distance.append(math.fsum(speeds) * dt)
@@ -132,7 +140,8 @@ class MetricsCollector:
             "s_min_m": float(merges.min()) if len(merges) else math.nan,
             "s_max_m": float(merges.max()) if len(merges) else math.nan,
         }
-        out["safety"] = {"min_ttc_s": self.min_ttc, "low_ttc_vehicle_steps": self.low_ttc_steps}
+        out["safety"] = {"min_ttc_s": self.min_ttc, "low_ttc_vehicle_steps": self.low_ttc_steps,
+                         "max_zone_end_wait_s": self.max_zone_end_wait_steps * self.step_length}
         return out
 
 

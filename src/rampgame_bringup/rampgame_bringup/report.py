@@ -100,6 +100,8 @@ def write_report(out: Path) -> Path:
              f"Runs: {len(rows)} ({len(failed)} failed); seeds {seeds}; mode "
              f"{sorted({r['mode'] for r in rows if r['status'] == 'ok'})}.",
              f"Sweep wall time: {wall_file.read_text().strip()} s." if wall_file.exists() else "", "",
+             f"SUMO's drivers yield to CAVs that signal a merge (bridge.humans_yield_to_cavs): "
+             f"{sorted({str(r.get('humans_yield_to_cavs', 'n/a')) for r in rows if r['status'] == 'ok'})}.", "",
              "Each cell: ours (the paper's value in brackets); with several seeds, mean ± 95 % CI. "
              "Changes are against our own 0 % baseline (the paper's against its own).", "",
              "## Table 4: average speed (VMT / VHT)", ""]
@@ -110,16 +112,18 @@ def write_report(out: Path) -> Path:
     lines += _table(rows, "fuel_g_per_mile_hbefa", {}, "g/mile", "lower", demands)
     lines += ["## Safety and health of the runs", "",
               "| demand | CAVs | seed | collisions (CAV) | teleports | emergency brakes | min TTC s | "
-              "merged (in zone) | fallback steps | rejected | sim s | wall s |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "merged (in zone) | longest zone-end wait s | uncommanded lane changes | fallback steps | rejected | "
+              "sim s | wall s |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["status"] != "ok":
             lines.append(f"| {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | {r['status']}: "
-                         f"see {r['run_dir']}/run.log | | | | | | | | |")
+                         f"see {r['run_dir']}/run.log | | | | | | | | | | |")
             continue
         lines.append(f"| {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | {int(r['collisions'])} "
                      f"({int(r['cav_collisions'])}) | {int(r['teleports'])} | {int(r['emergency_brakes'])} | "
                      f"{r['min_ttc_s']:.2f} | {int(r['merged'])} ({int(r['merged_within_zone'])}) | "
+                     f"{r['max_zone_end_wait_s']:.1f} | {int(r['uncommanded_lane_changes'])} | "
                      f"{int(r['fallback_steps'])} | {int(r['rejected_commands'])} | {r['sim_time_s']:.0f} | "
                      f"{r['wall_time_s']:.0f} |")
     lines += ["", "## Figures", "", "![speed](fig4_speed.png)", "", "![fuel](fig5_fuel.png)", "",
@@ -140,9 +144,10 @@ def _bars(rows, demands, quantity, paper, label, path: Path) -> None:
         values = cell_values(rows, f"{cls}_{quantity}")
         x = np.arange(len(demands))
         for k, pen in enumerate(PENETRATIONS):
-            ours = [mean_ci(values.get((d, pen), []))[0] for d in demands]
+            ours, ci = zip(*(mean_ci(values.get((d, pen), [])) for d in demands))
             theirs = [paper.get((d, cls), (math.nan,) * 4)[k] for d in demands]
-            ax.bar(x + (k - 1.5) * width, ours, width * 0.9, label=f"ours {pen:.0%}", color=f"C{k}")
+            ax.bar(x + (k - 1.5) * width, ours, width * 0.9, yerr=ci, capsize=3, label=f"ours {pen:.0%}",
+                   color=f"C{k}")
             ax.bar(x + (k - 1.5) * width, theirs, width * 0.9, fill=False, edgecolor="k", hatch="//",
                    label="paper" if k == 0 else None)
         ax.set_xticks(x, [LEVELS.get(d, f"{d:g}") + f"\n{d:g} veh/h" for d in demands])
@@ -163,8 +168,9 @@ def _lines(rows, demands, path: Path) -> None:
             ax = axes[row_i][col]
             values = cell_values(rows, f"{cls}_{quantity}")
             for k, d in enumerate(demands):
-                ax.plot([p * 100 for p in PENETRATIONS], [mean_ci(values.get((d, p), []))[0] for p in PENETRATIONS],
-                        "-o", color=f"C{k}", label=f"ours {d:g} veh/h")
+                means, ci = zip(*(mean_ci(values.get((d, p), [])) for p in PENETRATIONS))
+                ax.errorbar([p * 100 for p in PENETRATIONS], means, yerr=ci, fmt="-o", capsize=3, color=f"C{k}",
+                            label=f"ours {d:g} veh/h")
                 if (d, cls) in paper:
                     ax.plot([p * 100 for p in PENETRATIONS], paper[(d, cls)], "--", color=f"C{k}", alpha=0.6,
                             label=f"paper {d:g}")
