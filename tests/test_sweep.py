@@ -44,8 +44,12 @@ def test_a_crashing_scenario_is_reported_and_the_sweep_goes_on(tmp_path):
     rows = {r["penetration"]: r for r in csv.DictReader(open(out / "results.csv"))}
     assert rows["0.0"]["status"] == "ok" and rows["0.3"]["status"].startswith("failed")
     assert "run failed, log:" in result.stderr
-    assert "deliberate crash of a user strategy" in (out / "runs" / "d1400_p0.3_s1" / "run.log").read_text()
+    run_log = (out / "runs" / "d1400_p0.3_s1" / "run.log").read_text()
+    assert "deliberate crash of a user strategy" in run_log
+    assert "Traceback" not in run_log and run_log.count("rampgame: the run failed:") == 1  # one line, no traceback
+    assert (out / "runs" / "d1400_p0.3_s1" / "FAILED").read_text().strip() == "deliberate crash of a user strategy"
     assert "failed" in (out / "report.md").read_text()
+    assert "rampgame: run d=1400 p=0.3 s=1 failed" in result.stderr  # the failed cell is named
 
 
 def test_bad_input_is_exit_code_2_and_writes_nothing(tmp_path):

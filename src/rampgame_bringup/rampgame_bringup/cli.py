@@ -15,11 +15,15 @@ from pathlib import Path
 from rampgame_bringup.runner import MODES, RunSpec, run_direct_mode, run_ros_mode
 
 def launch_script() -> Path:
-    """scripts/launch.sh of the checkout (RAMPGAME_REPO, set by scripts/env.sh and the Docker image)."""
-    repo = os.environ.get("RAMPGAME_REPO")
-    if not repo or not (Path(repo) / "scripts" / "launch.sh").is_file():
-        raise ValueError("RAMPGAME_REPO does not name a rampgame checkout: source scripts/env.sh first")
-    return Path(repo) / "scripts" / "launch.sh"
+    """scripts/launch.sh of the checkout: RAMPGAME_REPO (scripts/env.sh, the Docker image) if set, else the
+    checkout this module lives in (the workspace is built with --symlink-install)."""
+    candidates = [Path(os.environ["RAMPGAME_REPO"])] if os.environ.get("RAMPGAME_REPO") else []
+    candidates.append(Path(__file__).resolve().parents[3])
+    for repo in candidates:
+        if (repo / "scripts" / "launch.sh").is_file():
+            return repo / "scripts" / "launch.sh"
+    raise ValueError(f"no rampgame checkout found (tried {', '.join(map(str, candidates))}): set RAMPGAME_REPO "
+                     f"or source scripts/env.sh")
 
 
 def executable(package: str, name: str) -> list[str]:
@@ -53,11 +57,30 @@ def _spec_from(args: argparse.Namespace, demand: float, penetration: float, seed
 def _run(args: argparse.Namespace) -> int:
     spec = _spec_from(args, args.demand, args.penetration, args.seed, args.out)
     spec.validate()  # before anything is written
-    metrics = run_direct_mode(spec) if spec.mode == "direct" else run_ros_mode(spec, launch_script())
+    launcher = launch_script() if spec.mode == "ros" else None
+    try:
+        metrics = run_direct_mode(spec) if launcher is None else run_ros_mode(spec, launcher)
+    except (RuntimeError, ValueError, OSError) as error:
+        return _run_failed(spec.out, error)
+    (spec.out / "FAILED").unlink(missing_ok=True)  # left by an earlier attempt
     print(f"ramp {metrics['ramp']['avg_speed_mps']:.2f} m/s, mainline {metrics['mainline']['avg_speed_mps']:.2f} m/s, "
           f"collisions {metrics['collisions']}, sim {metrics['sim_time_s']:.0f} s in {metrics['wall_time_s']:.0f} s "
           f"-> {args.out / 'metrics.json'}")
     return 0
+
+
+def _run_failed(out: Path, error: Exception) -> int:
+    """A run that failed after its inputs were accepted: one line naming the cause and where its logs are,
+    ``out/FAILED`` holding the cause (so nobody mistakes the partial output for a result); exit code 1."""
+    cause = " ".join(str(error).split()) or type(error).__name__
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "FAILED").write_text(cause + "\n")
+    except OSError:
+        pass  # the cause may be the folder itself; the message below still names it
+    print(f"rampgame: the run failed: {cause} (partial output and logs in {out}, marked by {out / 'FAILED'})",
+          file=sys.stderr)
+    return 1
 
 
 def _floats(text: str) -> tuple[float, ...]:
@@ -95,7 +118,11 @@ def _sweep(args: argparse.Namespace) -> int:
     rows = run_sweep(spec)
     report = write_report(args.out)
     print(report.read_text())
-    return 0 if all(r["status"] == "ok" for r in rows) else 1
+    failed = [r for r in rows if r["status"] != "ok"]
+    for r in failed:
+        print(f"rampgame: run d={r['demand']:g} p={r['penetration']:g} s={int(r['seed'])} failed "
+              f"({r['status']}), log: {r['run_dir']}/run.log", file=sys.stderr)
+    return 1 if failed else 0
 
 
 def _report(args: argparse.Namespace) -> int:
