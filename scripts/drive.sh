@@ -10,4 +10,4 @@ cd "$repo"
 scripts/bootstrap.sh >&2
 # shellcheck disable=SC1091
 source scripts/env.sh
-rampgame_exec rampgame_bringup rampgame drive "$@"
+rampgame_exec --replace rampgame_bringup rampgame drive "$@"

@@ -15,18 +15,21 @@ source "$_rampgame_repo/ros_ws/install/setup.bash"
 [ -n "$_rampgame_nounset" ] && set -u
 unset _rampgame_repo _rampgame_nounset
 
-# rampgame_exec PKG EXE [ARGS...]: run an installed executable of the workspace, the way
+# rampgame_exec [--replace] PKG EXE [ARGS...]: run an installed executable of the workspace, the way
 # `ros2 run PKG EXE` does. Where the ROS 2 CLI exists (the Docker image) it is `ros2 run`;
 # elsewhere (PyPI wheels, no CLI) the same executable from ros_ws/install. It runs as a child, so
-# an interactive shell that calls it stays open; its exit code is the executable's.
+# an interactive shell that calls it stays open; --replace execs it instead (scripts, so that a
+# signal to the script's process reaches the executable).
 rampgame_exec() {
+  local how=""
+  if [ "${1:-}" = "--replace" ]; then how=exec; shift; fi
   local pkg=$1 exe=$2
   shift 2
   if command -v ros2 >/dev/null 2>&1; then
-    ros2 run "$pkg" "$exe" "$@"
+    $how ros2 run "$pkg" "$exe" "$@"
     return
   fi
   local prefix="$RAMPGAME_REPO/ros_ws/install/$pkg/lib/$pkg"
   [ -x "$prefix/$exe" ] || { echo "rampgame_exec: no executable $exe in package $pkg ($prefix)" >&2; return 127; }
-  "$prefix/$exe" "$@"
+  $how "$prefix/$exe" "$@"
 }

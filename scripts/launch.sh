@@ -35,7 +35,7 @@ pids=()
 start() { # start NAME PKG EXE [ARGS...]: one child, its output in $out/NAME.log
   local name=$1 pkg=$2 exe=$3
   shift 3
-  ( rampgame_exec "$pkg" "$exe" "$@" ) > "$out/$name.log" 2>&1 &
+  ( rampgame_exec --replace "$pkg" "$exe" "$@" ) > "$out/$name.log" 2>&1 &
   pids+=("$!")
 }
 stop_all() {
@@ -55,7 +55,7 @@ for ((i = 0; i < fleets; i++)); do
 done
 [ -n "$markers" ] && start markers rampgame_bringup game_markers --ros-args --params-file "$params"
 if [ -n "$dashboard" ]; then
-  ( rampgame_exec rampgame_bringup run_dashboard --ros-args --params-file "$params" ) >"$out/dashboard.log" &
+  ( rampgame_exec --replace rampgame_bringup run_dashboard --ros-args --params-file "$params" ) >"$out/dashboard.log" &
   pids+=("$!")
 fi
 start bridge sumo_bridge sumo_bridge --ros-args --params-file "$params" -p "observers:=1"

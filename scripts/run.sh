@@ -9,4 +9,4 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck source=scripts/env.sh
 source "$repo/scripts/env.sh"
 cd "$repo"
-rampgame_exec rampgame_bringup rampgame sweep --mode ros --out results "$@"
+rampgame_exec --replace rampgame_bringup rampgame sweep --mode ros --out results "$@"

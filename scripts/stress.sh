@@ -23,7 +23,7 @@ campaign() {  # NAME SWEEP-ARGS...: one sweep; a failed run is reported by the s
   local name=$1
   shift
   echo "== $name" >&2
-  (rampgame_exec rampgame_bringup rampgame sweep --out "$out/$name" "${common[@]}" "$@" >/dev/null) \
+  (rampgame_exec --replace rampgame_bringup rampgame sweep --out "$out/$name" "${common[@]}" "$@" >/dev/null) \
     || echo "== $name: some runs failed (see $out/$name/results.csv)" >&2
 }
 
@@ -41,4 +41,4 @@ for name in "${wanted[@]}"; do
     *) echo "stress.sh: unknown campaign $name" >&2; exit 2 ;;
   esac
 done
-(rampgame_exec rampgame_bringup rampgame safety "$out")
+(rampgame_exec --replace rampgame_bringup rampgame safety "$out")

@@ -119,6 +119,35 @@ def test_killed_fleet_falls_back_run_completes_and_a_restarted_fleet_takes_over(
     assert metrics_from_bag(bag) == recorded  # the bag is whole and readable
 
 
+@pytest.mark.slow
+def test_a_dead_fleet_costs_one_timeout_in_all(watch, tmp_path):
+    # the production timeout (10 s): CAVs entering after the kill are not waited for, one by one
+    executor, watcher, env = watch
+    common = ["python", "-m", "rampgame_bringup.cli", "run", "--demand", "3400", "--penetration", "0.7",
+              "--seed", "3", "--duration", "120", "--mode", "ros"]
+    own_domain = {k: v for k, v in env.items() if k != "ROS_DOMAIN_ID"}
+    start = time.monotonic()
+    assert subprocess.run([*common, "--out", str(tmp_path / "whole")], env=own_domain, capture_output=True,
+                          timeout=900).returncode == 0
+    whole = time.monotonic() - start
+    out = tmp_path / "killed"
+    start = time.monotonic()
+    run = _start([*common, "--out", str(out)], env, tmp_path / "run.log")
+    try:
+        assert spin_until(executor, lambda: watcher.seen(lambda s: s.step >= 1500 and s.cavs_controlled > 0),
+                          timeout_sec=300), (tmp_path / "run.log").read_text()
+        os.kill(_fleet_pid(out / "graph_params.yaml"), signal.SIGKILL)
+        assert run.wait(timeout=900) == 0, (tmp_path / "run.log").read_text()
+    finally:
+        _stop(run)
+    killed = time.monotonic() - start
+    assert killed <= 1.5 * whole + 10.0, f"{killed:.0f} s with the kill, {whole:.0f} s without"
+    log = (out / "bridge.log").read_text()
+    assert log.count("marked gone") == 1 and log.count("no command for") == 1
+    metrics = json.loads((out / "metrics.json").read_text())
+    assert metrics["collisions"] == 0 and metrics["vehicles_arrived"] == metrics["vehicles_inserted"]
+
+
 def test_stalled_agent_only_its_vehicle_falls_back(ros_context, tmp_path):
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3600.0, duration=30.0, penetration=1.0,
                                         seed=2).replace("bridge", end_time=30.0, command_timeout=0.5)

@@ -8,6 +8,7 @@ import xml.etree.ElementTree as ET
 from collections import Counter
 
 import pytest
+from rosbags.rosbag2 import Reader
 from rampgame_msgs.msg import GameDecisions
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
@@ -148,6 +149,10 @@ def test_separate_processes_two_fleets_and_a_bag_match_direct_mode(tmp_path):
     recorded = json.loads((tmp_path / "ros" / "recorder_metrics.json").read_text())
     assert recorded.pop("recorder_missing_steps") == 0
     assert analyzed == recorded
+    with Reader(tmp_path / "bag") as reader:  # one /clock per published step, none lost
+        counts = {c.topic: c.msgcount for c in reader.connections}
+    steps = round(json.loads((tmp_path / "ros" / "metrics.json").read_text())["sim_time_s"] / 0.02) + 1
+    assert counts["/clock"] == counts["/step"] == counts["/cav_states"] == steps
 
 
 def test_same_seed_same_bytes_other_seed_other_numbers(tmp_path):

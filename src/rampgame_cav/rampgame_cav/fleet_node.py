@@ -11,7 +11,6 @@ not depend on DDS timing or on how many fleets share the CAVs. Executables: ``ca
 from __future__ import annotations
 
 import argparse
-import hashlib
 import sys
 import time
 from collections import defaultdict
@@ -29,7 +28,7 @@ from rampgame_cav.runtime import AgentRuntime, detections_from_arrays, ego_state
 from rampgame_cav.strategy import Geometry, Origin, StrategyConfig, V2VKind, V2VMessage, strategy_factory
 from sumo_bridge.protocol import (LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_DECISIONS,
                                   TOPIC_INVITATIONS, TOPIC_RADAR, TOPIC_RESPONSES, TOPIC_RUN_STATUS, TOPIC_SCENARIO,
-                                  TOPIC_STEP, stamp)
+                                  TOPIC_STEP, partition_of, stamp)
 
 V2VKey = tuple[str, str, int, int]  # recipient, sender, kind, sent step
 
@@ -37,12 +36,6 @@ V2VKey = tuple[str, str, int, int]  # recipient, sender, kind, sent step
 def node_name(vehicle_id: str) -> str:
     """A valid ROS node name for a vehicle id (``main.12`` -> ``cav_main_12``)."""
     return "cav_" + "".join(c if c.isalnum() else "_" for c in vehicle_id)
-
-
-def partition_of(vehicle_id: str, partitions: int) -> int:
-    """Stable partition of a vehicle among ``partitions`` fleets (same in every process)."""
-    digest = hashlib.blake2b(vehicle_id.encode(), digest_size=8).digest()
-    return int.from_bytes(digest, "big") % partitions
 
 
 class CavAgentNode(Node):
@@ -235,7 +228,8 @@ class CavFleetNode(Node):
             inbox[key[0]].append(self.buffer.v2v.pop(key))
         row = {vid: i for i, vid in enumerate(states.id)}
         block = {vid: i for i, vid in enumerate(radar.cav_id)}
-        commands = CavCommands(step=k, host=self.get_fully_qualified_name())
+        commands = CavCommands(step=k, host=self.get_fully_qualified_name(), partition_index=self._index,
+                               partition_count=0 if self._only else self._count)
         invitations, responses = GameInvitations(step=k), GameResponses(step=k)
         decisions = GameDecisions(step=k)
         commands.header.stamp = invitations.header.stamp = responses.header.stamp = decisions.header.stamp = \

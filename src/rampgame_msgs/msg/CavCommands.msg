@@ -7,6 +7,8 @@ std_msgs/Header header          # stamp = simulation time of step k
 uint64 step                     # step id k these commands answer
 string host                     # fully qualified node name of the sending host; the bridge leases a
                                 # CAV to the host that commands it and rejects others' commands for it
+uint32 partition_index          # a fleet hosts the CAVs v with partition_of(v, partition_count) ==
+uint32 partition_count          # partition_index (sumo_bridge.protocol); 0: only the CAVs it names
 
 string[] vehicle_id             # commanded CAV
 float64[] acceleration          # m/s^2, held during the next step (the bridge clamps to [-5, 3])

@@ -37,7 +37,7 @@ from sumo_bridge.core import BridgeCore, Command, DriverInput as DriverInputReco
 from sumo_bridge.parameters import config_mapping_from_parameters, declare_config_parameters
 from sumo_bridge.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_CLOCK,
                                   TOPIC_COMMANDS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES, TOPIC_RADAR,
-                                  TOPIC_RUN_STATUS, TOPIC_SCENARIO, TOPIC_STEP, stamp)
+                                  TOPIC_RUN_STATUS, TOPIC_SCENARIO, TOPIC_STEP, partition_of, stamp)
 from sumo_bridge.scenario import ScenarioConfig
 
 NO_LANE_CHANGE = CavCommands.NO_LANE_CHANGE
@@ -150,6 +150,8 @@ class SumoBridgeNode(Node):
         self._answered: set[str] = set()        # CAVs with a command for the current step
         self._declared: list[tuple[str, str, int]] = []
         self.orphans: set[str] = set()           # CAVs whose host missed a deadline; not waited for
+        self.gone_hosts: set[str] = set()        # hosts that missed a deadline and have not answered since
+        self._partitions: dict[str, tuple[int, int]] = {}  # fleet host -> (partition index, partition count)
         self._deadline = 0.0
         self._wall_start = time.monotonic()
         has_cavs = any(d.is_cav for d in self.core.departures)
@@ -182,6 +184,11 @@ class SumoBridgeNode(Node):
         self._commands.extend(commands)
         # only a valid command answers for its CAV: a bad one must not make the bridge stop waiting
         self._answered.update(c.vehicle_id for c in commands if self.core.check(c) is None)
+        if msg.partition_count > 0:
+            self._partitions[msg.host] = (msg.partition_index, msg.partition_count)
+        if msg.host in self.gone_hosts:
+            self.gone_hosts.discard(msg.host)
+            self.get_logger().info(f"step {current}: host {msg.host} answers again")
         returning = self.orphans.intersection(c.vehicle_id for c in commands)
         if returning:
             self.orphans -= returning
@@ -240,10 +247,22 @@ class SumoBridgeNode(Node):
         elif time.monotonic() >= self._deadline:
             missing = [v for v in self.core.current.active_cavs if v not in self._answered and v not in self.orphans]
             self.orphans.update(missing)
+            gone = {h for h in map(self._owner, missing) if h is not None} - self.gone_hosts
+            self.gone_hosts |= gone
             self.get_logger().warning(f"step {self.core.current.step}: no command for {missing} within "
-                                      f"{self.scenario.bridge.command_timeout} s; SUMO drives them until their "
-                                      f"host answers again")
+                                      f"{self.scenario.bridge.command_timeout} s; host(s) {sorted(gone)} marked gone: "
+                                      f"SUMO drives their CAVs and new ones of their partition until a host "
+                                      f"answers for them")
             self._advance()
+
+    def _owner(self, vehicle_id: str) -> str | None:
+        """The host expected to command a CAV: the one that drove it last, else a fleet of its partition (a live
+        one first: a restarted fleet takes its partition back)."""
+        host = self.core.host_of(vehicle_id)
+        if host is not None:
+            return host
+        fleets = [h for h, (index, count) in self._partitions.items() if partition_of(vehicle_id, count) == index]
+        return next((h for h in fleets if h not in self.gone_hosts), fleets[0] if fleets else None)
 
     def _advance(self) -> None:
         outcome = self.core.advance(self._commands, self._declared)
@@ -253,6 +272,8 @@ class SumoBridgeNode(Node):
                                       f"command(s), e.g. for {vehicle_id}: {reason}", throttle_duration_sec=1.0)
         self._commands, self._answered, self._declared = [], set(), []
         self.orphans.intersection_update(self.core.current.active_cavs)
+        if self.gone_hosts:  # a gone host's new CAVs are not waited for: a dead host costs one timeout in all
+            self.orphans.update(v for v in self.core.current.entered if self._owner(v) in self.gone_hosts)
         self._publish_step()  # the final step's states too: recorders see the run to its end
         if self.core.finished:
             self._finish()

@@ -154,6 +154,10 @@ class BridgeCore:
         self.current = self._step_data(0, 0.0, (), (), set(), ())
         self._index = self.current.index()
 
+    def host_of(self, vehicle_id: str) -> str | None:
+        """The host whose command drove the CAV in the last step (its lease), or None."""
+        return self._lease.get(vehicle_id)
+
     def drive_human(self, driver_input: DriverInput) -> None:
         """Take a person's input for the human-driven vehicle (applied from the next step on); a lane
         change asked for and not yet performed survives a newer input without one."""

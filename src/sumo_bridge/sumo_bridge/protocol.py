@@ -9,6 +9,8 @@ See docs/architecture.md for one step's sequence.
 
 from __future__ import annotations
 
+import hashlib
+
 from builtin_interfaces.msg import Time
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -30,12 +32,21 @@ STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000, reliability=R
                       durability=DurabilityPolicy.VOLATILE)
 LATCHED_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=1, reliability=ReliabilityPolicy.RELIABLE,
                          durability=DurabilityPolicy.TRANSIENT_LOCAL)
-CLOCK_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
-                       durability=DurabilityPolicy.VOLATILE)
-INPUT_QOS = CLOCK_QOS  # a person's key presses: few, small, none to lose
+# /clock once per step, as deep as the step topics: a reliable subscriber that lags (a recorder) still
+# gets every sample; use_sim_time readers keep only the newest anyway
+CLOCK_QOS = STEP_QOS
+INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=ReliabilityPolicy.RELIABLE,
+                       durability=DurabilityPolicy.VOLATILE)  # a person's key presses: few, small, none to lose
 
 
 def stamp(time_s: float) -> Time:
     """builtin_interfaces/Time of a simulation time in seconds."""
     sec = int(time_s)
     return Time(sec=sec, nanosec=int(round((time_s - sec) * 1e9)))
+
+
+def partition_of(vehicle_id: str, partitions: int) -> int:
+    """Stable partition of a vehicle among ``partitions`` fleets (the same in every process): the fleet
+    with ``partition_index`` i hosts the CAVs of partition i, and the bridge knows whose a new CAV is."""
+    digest = hashlib.blake2b(vehicle_id.encode(), digest_size=8).digest()
+    return int.from_bytes(digest, "big") % partitions
