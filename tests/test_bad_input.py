@@ -79,3 +79,15 @@ def test_bad_input_exits_2_names_the_field_and_writes_nothing(case, tmp_path, ca
     assert err.startswith("rampgame: ")
     assert re.search(message, err), err
     assert not out.exists()
+
+
+def test_every_cli_option_says_what_it_takes():
+    import argparse
+
+    from rampgame_bringup.cli import build_parser
+
+    parser = build_parser()
+    subparsers = next(a for a in parser._actions if isinstance(a, argparse._SubParsersAction))
+    silent = [f"{name} {action.dest}" for name, sub in subparsers.choices.items() for action in sub._actions
+              if not isinstance(action, argparse._HelpAction) and not action.help]
+    assert not silent

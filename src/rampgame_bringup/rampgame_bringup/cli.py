@@ -40,8 +40,10 @@ def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
                         "direct: bridge core and agents in this process (default ros)")
     parser.add_argument("--duration", type=float, default=1800.0, help="demand window, s (default 1800)")
     parser.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
-    parser.add_argument("--strategy", default="game_theory", help="strategy name or package.module:Class")
-    parser.add_argument("--strategy-config", type=Path, help="strategy parameter YAML")
+    parser.add_argument("--strategy", default="game_theory", help="strategy name or package.module:Class "
+                        "(default game_theory)")
+    parser.add_argument("--strategy-config", type=Path, help="strategy parameter YAML (default: the paper's "
+                        "Table 3 and docs/algorithm.md)")
     parser.add_argument("--fleets", type=int, default=1, help="cav_fleet processes in ros mode (default 1)")
     parser.add_argument("--markers", action="store_true", help="ros mode: publish the game as MarkerArray on "
                         "/game_markers (recorded in the bag)")
@@ -194,30 +196,34 @@ def build_parser() -> argparse.ArgumentParser:
     run = sub.add_parser("run", help="run one scenario into DIR/metrics.json")
     run.add_argument("--demand", type=float, required=True, help="veh/h, e.g. 1400, 2400, 3400")
     run.add_argument("--penetration", type=float, required=True, help="CAV share in [0, 1]")
-    run.add_argument("--seed", type=int, default=1)
-    run.add_argument("--bag", type=Path, help="record every topic to this MCAP rosbag2 (ros mode)")
+    run.add_argument("--seed", type=int, default=1, help="random seed of demand, drivers, radar and V2V (default 1)")
+    run.add_argument("--bag", type=Path, help="record every topic to this MCAP rosbag2 folder (ros mode)")
     run.add_argument("--dashboard", action="store_true", help="ros mode: a live line (sim time, real-time "
                      "factor, vehicles, CAVs controlled, games/s, collisions) on the terminal")
-    run.add_argument("--out", type=Path, required=True)
+    run.add_argument("--out", type=Path, required=True, help="output folder (metrics.json, logs, SUMO outputs)")
     _add_run_arguments(run)
     run.set_defaults(handler=_run)
 
     sweep = sub.add_parser("sweep", help="the paper's grid into DIR/results.csv, report.md and plots")
-    sweep.add_argument("--demands", type=_floats, default=(1400.0, 2400.0, 3400.0))
-    sweep.add_argument("--penetrations", type=_floats, default=(0.0, 0.3, 0.7, 1.0))
-    sweep.add_argument("--seeds", type=_ints, default=(1,))
+    sweep.add_argument("--demands", type=_floats, default=(1400.0, 2400.0, 3400.0),
+                       help="comma-separated demands, veh/h (default 1400,2400,3400)")
+    sweep.add_argument("--penetrations", type=_floats, default=(0.0, 0.3, 0.7, 1.0),
+                       help="comma-separated CAV shares in [0, 1] (default 0,0.3,0.7,1)")
+    sweep.add_argument("--seeds", type=_ints, default=(1,),
+                       help="comma-separated seeds; several give mean and 95 %% CI per cell (default 1)")
     sweep.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel runs (default: cores)")
     sweep.add_argument("--force", action="store_true", help="re-run finished runs")
-    sweep.add_argument("--out", type=Path, required=True)
+    sweep.add_argument("--out", type=Path, required=True,
+                       help="output folder: runs/, results.csv, report.md, figures; finished runs are kept")
     _add_run_arguments(sweep)
     sweep.set_defaults(handler=_sweep)
 
     report = sub.add_parser("report", help="rebuild report.md and plots from DIR/results.csv")
-    report.add_argument("dir", type=Path)
+    report.add_argument("dir", type=Path, help="a sweep's output folder (with results.csv)")
     report.set_defaults(handler=_report)
 
     analyze = sub.add_parser("analyze", help="per-class metrics recomputed from a recorded bag alone, or its figures")
-    analyze.add_argument("bag", type=Path)
+    analyze.add_argument("bag", type=Path, help="a rosbag2 folder recorded with rampgame run --bag")
     analyze.add_argument("--merge", metavar="VEHICLE_ID", help="plot this ramp vehicle's merge: both vehicles' "
                          "speeds, their gap and roles over time (to --plot, default BAG/../merge_ID.png)")
     analyze.add_argument("--plot", type=Path, help="where --merge writes its PNG")
@@ -229,22 +235,22 @@ def build_parser() -> argparse.ArgumentParser:
     drive.add_argument("--vehicle", help="vehicle to drive (default: the first legacy ramp vehicle after 8 s)")
     drive.add_argument("--demand", type=float, default=2400.0, help="veh/h (default 2400)")
     drive.add_argument("--penetration", type=float, default=0.7, help="CAV share (default 0.7)")
-    drive.add_argument("--seed", type=int, default=1)
+    drive.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     drive.add_argument("--duration", type=float, default=120.0, help="demand window, s (default 120)")
-    drive.add_argument("--config", type=Path, help="scenario YAML")
+    drive.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
     drive.add_argument("--no-gui", action="store_true", help="without sumo-gui (e.g. with RViz/Foxglove only)")
-    drive.add_argument("--out", type=Path, default=Path("results/drive"))
+    drive.add_argument("--out", type=Path, default=Path("results/drive"), help="output folder (default results/drive)")
     drive.set_defaults(handler=_drive)
 
     safety = sub.add_parser("safety", help="one safety table over the campaign sweeps in DIR (scripts/stress.sh)")
-    safety.add_argument("dir", type=Path)
+    safety.add_argument("dir", type=Path, help="folder of campaign sweeps (scripts/stress.sh output)")
     safety.set_defaults(handler=_safety)
 
     smoke = sub.add_parser("smoke", help="a short all-legacy SUMO scenario (checks the stack)")
     smoke.add_argument("--flow", type=float, default=1400.0, help="demand, veh/h (default 1400)")
     smoke.add_argument("--duration", type=float, default=120.0, help="demand window, s (default 120)")
-    smoke.add_argument("--seed", type=int, default=1)
-    smoke.add_argument("--out", default="results/smoke", help="output folder")
+    smoke.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    smoke.add_argument("--out", default="results/smoke", help="output folder (default results/smoke)")
     smoke.set_defaults(handler=_smoke)
     return parser
 

@@ -2,7 +2,8 @@
 
 The same BridgeCore and AgentRuntime as the ROS graph, fed the same values in the same
 order (radar slices, V2V deliveries sorted as the bridge lists them), so a scenario and seed
-give bit-identical results in both modes (tests/test_modes.py); only the transport differs.
+give bit-identical results in both modes (tests/test_graph.py::test_direct_mode_equals_the_dds_graph); only
+the transport differs.
 """
 
 from __future__ import annotations
