@@ -5,6 +5,7 @@ from __future__ import annotations
 import csv
 import os
 import subprocess
+import time
 
 from conftest import REPO
 
@@ -78,3 +79,22 @@ def test_safety_table_gains_against_the_grid_baseline(tmp_path):
     assert "| grid | 3400 | 100 % | 1 (0) | 0 (0) | 0 (0) | 2.50 | 2.0, 2 (0) | +100.0 % | +20.0 % |" in table
     assert "| degraded | 3400 | 100 % | 2 (1) | 0 (0) | 0 (0) | 1.25 | 4.0, 4 (0) | +50.0 % | +10.0 % |" in table
     assert "4 runs, 1 failed, 0 collisions, 0 teleports." in table
+
+
+def test_a_terminated_sweep_stops_its_runs_and_starts_no_more(tmp_path):
+    out = tmp_path / "sweep"
+    sweep = subprocess.Popen(["python", "-m", "rampgame_bringup.cli", "sweep", "--demands", "3400",
+                              "--penetrations", "0,0.3,0.7,1", "--duration", "600", "--mode", "direct", "--jobs", "2",
+                              "--out", str(out)], cwd=REPO, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    while len(list(out.glob("runs/*/run.log"))) < 2 and time.monotonic() < deadline:
+        try:  # bounded: wake up on the sweep's exit or every 0.1 s to look for the runs' folders
+            sweep.wait(timeout=0.1)
+        except subprocess.TimeoutExpired:
+            pass
+    assert len(list(out.glob("runs/*/run.log"))) == 2
+    sweep.terminate()
+    assert sweep.wait(timeout=60) != 0
+    left = subprocess.run(["pgrep", "-f", f"--out {out}/runs/"], capture_output=True, text=True).stdout.split()
+    assert not left, "runs outlived their sweep"
+    assert len(list(out.glob("runs/*"))) == 2  # no run started after the signal

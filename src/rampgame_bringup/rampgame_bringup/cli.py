@@ -270,6 +270,9 @@ def main(argv: list[str] | None = None) -> int:
     except ValueError as error:
         print(f"rampgame: {error}", file=sys.stderr)
         return 2
+    except KeyboardInterrupt:
+        print("rampgame: interrupted", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ import csv
 import itertools
 import json
 import os
+import signal
 import subprocess
 import sys
 import time
@@ -83,6 +84,9 @@ def row_of(metrics: dict, demand: float, penetration: float, seed: int, folder: 
     }
 
 
+_RUNNING: set[subprocess.Popen] = set()  # the runs in progress, stopped with the sweep
+
+
 def _one(spec: SweepSpec, cell: tuple[float, float, int]) -> dict:
     demand, penetration, seed = cell
     folder = run_dir(spec.out, demand, penetration, seed)
@@ -95,7 +99,12 @@ def _one(spec: SweepSpec, cell: tuple[float, float, int]) -> dict:
         # no ROS_DOMAIN_ID: each run reserves a free domain of its own (runner.reserved_domain)
         env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
         with open(folder / "run.log", "w") as log:
-            code = subprocess.run(command, stdout=log, stderr=subprocess.STDOUT, env=env, check=False).returncode
+            process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env)
+            _RUNNING.add(process)
+            try:
+                code = process.wait()
+            finally:
+                _RUNNING.discard(process)
         if code != 0 or not metrics_file.exists():
             return {"demand": demand, "penetration": penetration, "seed": seed, "status": f"failed ({code})",
                     "run_dir": str(folder)}
@@ -109,21 +118,34 @@ def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
     rows, start = [], time.monotonic()
     with ThreadPoolExecutor(max_workers=spec.jobs) as pool:
         futures = {pool.submit(_one, spec, cell): cell for cell in cells}
-        for done, future in enumerate(as_completed(futures), start=1):
-            row = future.result()
-            rows.append(row)
-            elapsed = time.monotonic() - start
-            eta = elapsed / done * (len(cells) - done)
-            bar = "#" * round(30 * done / len(cells))
-            status = row["status"] if row["status"] != "ok" else f"ramp {row['ramp_avg_speed_mps']:.2f} m/s"
-            print(f"[{bar:<30}] {done}/{len(cells)} d={row['demand']:g} p={row['penetration']:g} "
-                  f"s={row['seed']}: {status}; elapsed {elapsed:.0f} s, ETA {eta:.0f} s", file=progress, flush=True)
-            if row["status"] != "ok":
-                print(f"  run failed, log: {row['run_dir']}/run.log", file=progress, flush=True)
+        try:
+            _collect(futures, rows, len(cells), start, progress)
+        except KeyboardInterrupt:  # Ctrl-C, SIGTERM, SIGHUP: no new run starts, the running ones are stopped
+            pool.shutdown(wait=False, cancel_futures=True)
+            for process in list(_RUNNING):
+                process.send_signal(signal.SIGINT)  # rampgame run stops its graph on SIGINT
+            for process in list(_RUNNING):
+                process.wait()
+            raise
     rows.sort(key=lambda r: (r["demand"], r["penetration"], r["seed"]))
     write_csv(spec.out / "results.csv", rows)
     (spec.out / "sweep_wall_time_s.txt").write_text(f"{time.monotonic() - start:.1f}\n")
     return rows
+
+
+def _collect(futures: dict, rows: list[dict], total: int, start: float, progress) -> None:
+    """Gather finished runs into ``rows`` as they complete, with a progress line each."""
+    for done, future in enumerate(as_completed(futures), start=1):
+        row = future.result()
+        rows.append(row)
+        elapsed = time.monotonic() - start
+        eta = elapsed / done * (total - done)
+        bar = "#" * round(30 * done / total)
+        status = row["status"] if row["status"] != "ok" else f"ramp {row['ramp_avg_speed_mps']:.2f} m/s"
+        print(f"[{bar:<30}] {done}/{total} d={row['demand']:g} p={row['penetration']:g} "
+              f"s={row['seed']}: {status}; elapsed {elapsed:.0f} s, ETA {eta:.0f} s", file=progress, flush=True)
+        if row["status"] != "ok":
+            print(f"  run failed, log: {row['run_dir']}/run.log", file=progress, flush=True)
 
 
 def write_csv(path: Path, rows: list[dict]) -> None:
