@@ -2,8 +2,11 @@
 
 It pairs /legacy_states and /cav_states of each step into the MetricsCollector (the same
 one direct mode feeds from StepData) and, with ``bag`` set, writes every topic of the graph
-to an MCAP rosbag2. When /run_status says the run finished it writes
-``<output_dir>/recorder_metrics.json``, closes the bag and exits.
+to an MCAP rosbag2. Every ``RECORDER_PROGRESS_EVERY`` steps it tells the bridge on
+/recorder/progress how far it has every step whole, and the bridge runs no further ahead than
+its ``recorder_window``: a recorder on a loaded machine slows the run instead of losing samples.
+When /run_status says the run finished it writes ``<output_dir>/recorder_metrics.json``, closes
+the bag and exits.
 """
 
 from __future__ import annotations
@@ -17,6 +20,7 @@ from rampgame_msgs.msg import (CavCommands, DriverInput, GameDecisions, GameInvi
 from rclpy.node import Node
 from rclpy.serialization import deserialize_message
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import UInt64
 from visualization_msgs.msg import MarkerArray
 
 from rampgame_bringup.bag import BagWriter
@@ -49,13 +53,15 @@ class StatesPairer:
         self.collector: MetricsCollector | None = None
         self._pending: dict[int, dict[str, VehicleStates]] = {}
         self.observed: set[int] = set()
+        self._whole = -1
 
     def missing_steps(self) -> int:
         """Steps from step 0 (every run starts there) to the last observed one that never became a
         complete pair: a recorder that joined late or fell behind shows here."""
         return (max(self.observed) + 1 - len(self.observed)) if self.observed else 0
 
-    def add(self, topic: str, msg: VehicleStates) -> None:
+    def add(self, topic: str, msg: VehicleStates) -> bool:
+        """Take one state message; True when it completed its step's pair."""
         parts = self._pending.setdefault(msg.step, {})
         parts[topic] = msg
         if len(parts) == 2 and self.collector is not None:
@@ -64,6 +70,14 @@ class StatesPairer:
             self.observed.add(msg.step)
             self.collector.observe(msg.step, [*legacy.id, *cavs.id], [*legacy.origin, *cavs.origin],
                                    [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed])
+            return True
+        return False
+
+    def whole_until(self) -> int:
+        """The last step k such that every step 0..k is paired (-1 before step 0 is)."""
+        while self._whole + 1 in self.observed:
+            self._whole += 1
+        return self._whole
 
 
 class RecorderNode(Node):
@@ -79,6 +93,7 @@ class RecorderNode(Node):
         self.bag = BagWriter(Path(bag)) if bag else None
         self.pairer = StatesPairer()
         self.done = False
+        self._pub_progress = self.create_publisher(UInt64, p.TOPIC_RECORDER_PROGRESS, p.STEP_QOS)
         for topic, (msg_type, type_name, qos) in RECORDED.items():
             self.create_subscription(msg_type, topic, self._callback(topic, msg_type, type_name), qos, raw=True)
 
@@ -87,7 +102,9 @@ class RecorderNode(Node):
             if self.bag is not None:
                 self.bag.write(topic, type_name, time.time_ns(), data)
             if topic in (p.TOPIC_LEGACY_STATES, p.TOPIC_CAV_STATES):
-                self.pairer.add(topic, deserialize_message(data, msg_type))
+                state = deserialize_message(data, msg_type)
+                if self.pairer.add(topic, state) and state.step % p.RECORDER_PROGRESS_EVERY == 0:
+                    self._pub_progress.publish(UInt64(data=max(0, self.pairer.whole_until())))
             elif topic == p.TOPIC_SCENARIO:
                 info = deserialize_message(data, msg_type)
                 self.pairer.collector = MetricsCollector(info.step_length, info.merge_zone_length)

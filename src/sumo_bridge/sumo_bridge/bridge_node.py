@@ -32,10 +32,12 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
+from std_msgs.msg import UInt64
 
 from sumo_bridge.core import BridgeCore, Command, DriverInput as DriverInputRecord, StepData
 from sumo_bridge.parameters import config_mapping_from_parameters, declare_config_parameters
-from sumo_bridge.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_CLOCK,
+from sumo_bridge.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, RECORDER_PROGRESS_EVERY, STEP_QOS,
+                                  TOPIC_CAV_STATES, TOPIC_CLOCK, TOPIC_RECORDER_PROGRESS,
                                   TOPIC_COMMANDS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES, TOPIC_RADAR,
                                   TOPIC_RUN_STATUS, TOPIC_SCENARIO, TOPIC_STEP, partition_of, stamp)
 from sumo_bridge.scenario import ScenarioConfig
@@ -128,6 +130,10 @@ class SumoBridgeNode(Node):
         self.declare_parameter("observers", 0, ParameterDescriptor(
             description="extra subscribers of /legacy_states (recorders) to wait for before step 0",
             integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
+        self.declare_parameter("recorder_window", 500, ParameterDescriptor(
+            description="steps the bridge may run ahead of the last step its recorder holds whole "
+                        "(/recorder/progress; with observers > 0), so that a slow recorder loses nothing",
+            integer_range=[IntegerRange(from_value=RECORDER_PROGRESS_EVERY * 2, to_value=1900, step=1)]))
         self.declare_parameter("startup_timeout", 30.0, ParameterDescriptor(
             description="s of wall time to wait for the agent hosts before starting anyway"))
         scenario = ScenarioConfig.from_mapping(config_mapping_from_parameters(self, "scenario", self._names))
@@ -157,6 +163,12 @@ class SumoBridgeNode(Node):
         has_cavs = any(d.is_cav for d in self.core.departures)
         self._agent_hosts = self.get_parameter("agent_hosts").value if has_cavs else 0
         self._observers = self.get_parameter("observers").value
+        self._recorder_window = self.get_parameter("recorder_window").value
+        self._recorded = -1                      # the last step the recorder holds whole
+        self._recorder_heard = time.monotonic()  # when it last told us, or when we started waiting
+        self._recorder_lost = False
+        if self._observers:
+            self.create_subscription(UInt64, TOPIC_RECORDER_PROGRESS, self._on_recorder_progress, STEP_QOS)
         self._startup_deadline = time.monotonic() + self.get_parameter("startup_timeout").value
         self.started = False
         self._publish_scenario()
@@ -204,10 +216,33 @@ class SumoBridgeNode(Node):
             return
         self.core.drive_human(DriverInputRecord(float(msg.acceleration), int(msg.lane_change)))
 
+    def _on_recorder_progress(self, msg: UInt64) -> None:
+        self._recorded = max(self._recorded, msg.data)
+        self._recorder_heard = time.monotonic()
+        if self._complete() and self._paced():
+            self._advance()
+
+    def _recorder_keeps_up(self) -> bool:
+        """Whether the next step is within ``recorder_window`` of what the recorder holds. A recorder silent for
+        ``command_timeout`` while the bridge waits for it is given up (logged once; its metrics then fail)."""
+        if not self._observers or self._recorder_lost:
+            return True
+        if self.core.current.step - self._recorded <= self._recorder_window:
+            return True
+        if time.monotonic() - self._recorder_heard > self.scenario.bridge.command_timeout:
+            self._recorder_lost = True
+            self.get_logger().error(f"step {self.core.current.step}: the recorder is {self._recorder_window} steps "
+                                    f"behind and silent for {self.scenario.bridge.command_timeout} s; going on "
+                                    f"without it")
+        return False
+
     def _complete(self) -> bool:
         return all(v in self._answered or v in self.orphans for v in self.core.current.active_cavs)
 
     def _paced(self) -> bool:
+        """Whether the next step may go now: the recorder keeps up and, in real time, the wall clock is there."""
+        if not self._recorder_keeps_up():
+            return False
         if not self.scenario.bridge.realtime:
             return True
         return time.monotonic() - self._wall_start >= self.core.current.time

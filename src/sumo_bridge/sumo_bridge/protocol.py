@@ -27,6 +27,8 @@ TOPIC_RESPONSES = "/v2v/responses"
 TOPIC_DECISIONS = "/game_decisions"
 TOPIC_DRIVER_INPUT = "/driver_input"
 TOPIC_MARKERS = "/game_markers"
+TOPIC_RECORDER_PROGRESS = "/recorder/progress"  # std_msgs/UInt64: the last step a recorder has whole
+RECORDER_PROGRESS_EVERY = 25  # steps between two progress messages
 
 STEP_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=2000, reliability=ReliabilityPolicy.RELIABLE,
                       durability=DurabilityPolicy.VOLATILE)
