@@ -167,3 +167,21 @@ def test_a_ramp_cav_signals_its_merge_until_it_makes_it():
                  for k in range(StrategyConfig().lane_change_confirm_steps)]
     assert decisions[-1].target_lane == 0 and decisions[-1].signal_lane is None
     assert all(d.signal_lane == 0 for d in decisions[:-1])
+
+
+def test_a_stand_off_at_the_end_of_the_zone_resolves_with_the_mainline_vehicle_first():
+    # a ramp vehicle stopped at the end of the zone (front at 87 m, 2 m before the end) and a vehicle stopped
+    # 3 m behind its rear in lane 0: the ramp vehicle can no longer get min_gap ahead of it before the end,
+    # so leading is unreachable for it, following it unreachable for the other: the lane-0 vehicle goes first
+    from rampgame_cav.strategy.game import UNREACHABLE_COST
+
+    ramp = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 87.0, 0.0, 0.0, 5.0)
+    main = EgoState("ramp.2", Origin.RAMP, 0, 79.0, 0.0, 0.0, 5.0)
+    ramp_game = GameTheoryStrategy().decide(Observation(0, ramp, (Detection("ramp.2", 0, -8.0, 0.0, 5.0),))).games
+    main_game = GameTheoryStrategy().decide(Observation(0, main, (Detection("ramp.1", LANE_RAMP, 8.0, 0.0, 5.0),))).games
+    assert ramp_game[0].ego_cost_lead == UNREACHABLE_COST and ramp_game[0].role == Role.FOLLOWER
+    assert main_game[0].ego_cost_follow == UNREACHABLE_COST and main_game[0].role == Role.LEADER
+    # 20 m further back the order is still open: both actions have ordinary costs
+    early = GameTheoryStrategy().decide(Observation(0, EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 67.0, 0.0, 0.0, 5.0),
+                                                    (Detection("ramp.2", 0, -8.0, 0.0, 5.0),))).games
+    assert early[0].ego_cost_lead < UNREACHABLE_COST

@@ -11,6 +11,8 @@ import math
 from rampgame_cav.strategy.model import Role
 
 INFEASIBLE = math.inf
+# an action the geometry rules out (the paper: "infinity or a very large number"); finite so it can be shared
+UNREACHABLE_COST = 1e6
 
 
 def cost_table(ego_cost_lead: float, ego_cost_follow: float, competitor_cost_lead: float = 0.0,
