@@ -150,9 +150,6 @@ class CavFleetNode(Node):
 
     def _on_step_info(self, msg: StepInfo) -> None:
         self._last_step_wall = time.monotonic()
-        if self.first_step is None:
-            # steps arrive in order from the one bridge; a fleet that joins late starts here
-            self.first_step = self.next_step = msg.step
         self.buffer.step_info[msg.step] = msg
         self._try_compute()
 
@@ -191,6 +188,14 @@ class CavFleetNode(Node):
 
     # -- computing a step ---------------------------------------------------------------
     def _try_compute(self) -> None:
+        if self.first_step is None:
+            # a fleet starts (or, joining late, resumes) at the first step whose StepInfo, states and radar it
+            # all holds: one that joins while the bridge runs may match one topic before another
+            buffer = self.buffer
+            whole = set(buffer.step_info).intersection(buffer.cav_states, buffer.radar)
+            if not whole:
+                return
+            self.first_step = self.next_step = min(whole)
         while not self.done and self._compute(self.next_step):
             self.next_step += 1
 
