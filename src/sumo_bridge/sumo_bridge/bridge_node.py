@@ -45,6 +45,7 @@ from sumo_bridge.scenario import ScenarioConfig
 NO_LANE_CHANGE = CavCommands.NO_LANE_CHANGE
 FREE_RUN_BURST = 200  # steps advanced per timer tick while no CAV is active
 FINISH_ACK_TIMEOUT_S = 10.0
+RECORDER_TIMEOUT_S = 30.0  # s of wall time a recorder may stay silent while the bridge waits for it
 
 
 def vehicle_states(data: StepData, mask, frame_id: str = "merge") -> VehicleStates:
@@ -165,7 +166,8 @@ class SumoBridgeNode(Node):
         self._observers = self.get_parameter("observers").value
         self._recorder_window = self.get_parameter("recorder_window").value
         self._recorded = -1                      # the last step the recorder holds whole
-        self._recorder_heard = time.monotonic()  # when it last told us, or when we started waiting
+        self._recorder_heard = 0.0               # when it last told us
+        self._recorder_wait: float | None = None  # since when the bridge waits for it, or None
         self._recorder_lost = False
         if self._observers:
             self.create_subscription(UInt64, TOPIC_RECORDER_PROGRESS, self._on_recorder_progress, STEP_QOS)
@@ -223,17 +225,21 @@ class SumoBridgeNode(Node):
             self._advance()
 
     def _recorder_keeps_up(self) -> bool:
-        """Whether the next step is within ``recorder_window`` of what the recorder holds. A recorder silent for
-        ``command_timeout`` while the bridge waits for it is given up (logged once; its metrics then fail)."""
+        """Whether the next step is within ``recorder_window`` of what the recorder holds. A recorder that stays
+        silent for RECORDER_TIMEOUT_S while the bridge waits for it is given up (logged once; the run then
+        fails, as its metrics would be incomplete)."""
         if not self._observers or self._recorder_lost:
             return True
         if self.core.current.step - self._recorded <= self._recorder_window:
+            self._recorder_wait = None
             return True
-        if time.monotonic() - self._recorder_heard > self.scenario.bridge.command_timeout:
+        now = time.monotonic()
+        if self._recorder_wait is None:
+            self._recorder_wait = now
+        if now - max(self._recorder_wait, self._recorder_heard) > RECORDER_TIMEOUT_S:
             self._recorder_lost = True
             self.get_logger().error(f"step {self.core.current.step}: the recorder is {self._recorder_window} steps "
-                                    f"behind and silent for {self.scenario.bridge.command_timeout} s; going on "
-                                    f"without it")
+                                    f"behind and silent for {RECORDER_TIMEOUT_S:.0f} s; going on without it")
         return False
 
     def _complete(self) -> bool:
