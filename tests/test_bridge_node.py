@@ -122,17 +122,20 @@ def test_silent_cavs_become_orphans_and_return_when_their_host_answers(graph):
     # the run could not reach step 200 within the 60 s bound
     bridge, client, executor = graph(**{"scenario.bridge.command_timeout": 3.0})
     client.silent_steps = range(60, 100)
-    def received(step: int) -> bool:
-        return step in client.cav_states and any(s.step == step for s in client.status)
+    def received(step: int) -> bool:  # 5 steps on, the status sent by ``step`` has long been delivered
+        return step in client.cav_states and client.steps[-1].step >= step + 5
+
+    def status_at(step: int) -> RunStatus:  # /run_status goes out when it changes: the last one sent by then
+        return [s for s in client.status if s.step <= step][-1]
 
     assert spin_until(executor, lambda: received(90), timeout_sec=60)
     states = client.cav_states[90]
     assert states.id and not any(states.controlled)  # SUMO drives them now
     active_at_90 = next(len(s.active_cavs) for s in client.steps if s.step == 90)
-    assert [s.orphaned_cavs for s in client.status if s.step == 90] == [active_at_90]
+    assert status_at(90).orphaned_cavs == active_at_90
     assert spin_until(executor, lambda: received(200), timeout_sec=60)
     assert not bridge.orphans
-    assert [s.orphaned_cavs for s in client.status if s.step == 200] == [0]
+    assert status_at(200).orphaned_cavs == 0
     states = client.cav_states[200]
     entered_late = set(client.steps[-1].entered)
     assert all(c for vid, c in zip(states.id, states.controlled) if vid not in entered_late)

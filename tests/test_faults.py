@@ -114,9 +114,8 @@ def test_killed_fleet_falls_back_run_completes_and_a_restarted_fleet_takes_over(
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["fallback_steps"] > 0 and metrics["collisions"] == 0
     assert metrics["vehicles_arrived"] == metrics["vehicles_inserted"]
-    recorded = json.loads((out / "recorder_metrics.json").read_text())
-    assert recorded.pop("recorder_missing_steps") == 0
-    assert metrics_from_bag(bag) == recorded  # the bag is whole and readable
+    # the bag is whole and readable: the metrics it gives are the bridge's
+    assert metrics_from_bag(bag) == json.loads((out / "sumo" / "collected_metrics.json").read_text())
 
 
 @pytest.mark.slow

@@ -16,16 +16,14 @@ from rclpy.parameter import Parameter
 
 from conftest import REPO
 from rampgame_bringup.direct import DirectAgents, run_direct
-from rampgame_bringup.metrics import MetricsCollector
-from rampgame_bringup.moves import MovesModel
-from rampgame_bringup.recorder_node import StatesPairer
+from sumo_bridge.metrics import MetricsCollector
+from sumo_bridge.moves import MovesModel
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
 from sumo_bridge.core import BridgeCore
-from sumo_bridge.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_DECISIONS, TOPIC_LEGACY_STATES
+from sumo_bridge.protocol import STEP_QOS, TOPIC_DECISIONS
 from sumo_bridge.scenario import ScenarioConfig
-from rampgame_msgs.msg import VehicleStates
 
 
 def _params(scenario: ScenarioConfig, out) -> list[Parameter]:
@@ -36,18 +34,13 @@ def _params(scenario: ScenarioConfig, out) -> list[Parameter]:
 
 
 class Watcher(Node):
-    """Counts the games the fleet reports and feeds a metrics collector from the states."""
+    """Counts the games the fleet reports."""
 
-    def __init__(self, context, scenario: ScenarioConfig) -> None:
+    def __init__(self, context) -> None:
         super().__init__("watcher", context=context)
         self.games: Counter = Counter()
         self.roles_per_pair_step: dict = {}
-        self.pairer = StatesPairer()
-        self.pairer.collector = MetricsCollector(scenario.bridge.step_length,
-                                                 scenario.network.geometry.merge_zone_length)
         self.create_subscription(GameDecisions, TOPIC_DECISIONS, self._on_games, STEP_QOS)
-        for topic in (TOPIC_LEGACY_STATES, TOPIC_CAV_STATES):
-            self.create_subscription(VehicleStates, topic, lambda m, t=topic: self.pairer.add(t, m), STEP_QOS)
 
     def _on_games(self, msg: GameDecisions) -> None:
         for d in msg.decisions:
@@ -60,7 +53,7 @@ def _in_process(ros_context, scenario: ScenarioConfig, out):
     executor = EventsExecutor(context=ros_context)
     bridge = SumoBridgeNode(context=ros_context, parameter_overrides=_params(scenario, out))
     fleet = CavFleetNode(executor, context=ros_context)
-    watcher = Watcher(ros_context, scenario)
+    watcher = Watcher(ros_context)
     for node in (bridge, fleet, watcher):
         executor.add_node(node)
     try:
@@ -76,8 +69,7 @@ def _in_process(ros_context, scenario: ScenarioConfig, out):
 def _direct(scenario: ScenarioConfig, out) -> tuple[BridgeCore, MetricsCollector]:
     core = BridgeCore(scenario, out)
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
-    run_direct(core, DirectAgents(core), lambda d: collector.observe(d.step, d.ids, d.origin.tolist(),
-                                                                     d.lane.tolist(), d.s.tolist(), d.speed.tolist()))
+    run_direct(core, DirectAgents(core), collector.observe_data)
     core.close()
     return core, collector
 
@@ -96,7 +88,7 @@ def test_full_cav_closed_loop_in_one_process(ros_context, tmp_path):
     # both CAVs of a cooperative pair, at one step, hold complementary roles
     pairs = [roles for roles in watcher.roles_per_pair_step.values() if len(roles) == 2]
     assert pairs and all(sorted(r) == [1, 2] for r in pairs)
-    merge = watcher.pairer.collector.result(MovesModel.load())["merge"]
+    merge = bridge.metrics.result(MovesModel.load())["merge"]
     assert merge["merged"] > 0 and merge["merged"] == merge["within_zone"]
 
 
@@ -112,7 +104,7 @@ def test_direct_mode_equals_the_dds_graph(ros_context, tmp_path):
     bridge, watcher = _in_process(ros_context, scenario, tmp_path / "dds")
     core, collector = _direct(scenario, tmp_path / "direct")
     moves = MovesModel.load()
-    assert watcher.pairer.collector.result(moves) == collector.result(moves)
+    assert bridge.metrics.result(moves) == collector.result(moves)
     assert vars(bridge.core.counters) == vars(core.counters)
     assert _trips(tmp_path / "dds" / "tripinfo.xml") == _trips(tmp_path / "direct" / "tripinfo.xml")
 
@@ -146,9 +138,7 @@ def test_separate_processes_two_fleets_and_a_bag_match_direct_mode(tmp_path):
     differing = {k: (ros_metrics[k], direct_metrics[k]) for k in ros_metrics if ros_metrics[k] != direct_metrics[k]}
     assert not differing
     analyzed = json.loads(_cli("analyze", str(tmp_path / "bag")).stdout)
-    recorded = json.loads((tmp_path / "ros" / "recorder_metrics.json").read_text())
-    assert recorded.pop("recorder_missing_steps") == 0
-    assert analyzed == recorded
+    assert analyzed == json.loads((tmp_path / "ros" / "sumo" / "collected_metrics.json").read_text())
     with Reader(tmp_path / "bag") as reader:  # one /clock per published step, none lost
         counts = {c.topic: c.msgcount for c in reader.connections}
     steps = round(json.loads((tmp_path / "ros" / "metrics.json").read_text())["sim_time_s"] / 0.02) + 1

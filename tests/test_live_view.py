@@ -74,7 +74,7 @@ def recorded_run(tmp_path_factory):
     values.update({"output_dir": str(tmp / "bridge"), "startup_timeout": 10.0, "observers": 1})
     executor = EventsExecutor(context=context)
     recorder = RecorderNode(context=context, parameter_overrides=[
-        Parameter("output_dir", value=str(tmp / "rec")), Parameter("bag", value=str(tmp / "bag"))])
+        Parameter("bag", value=str(tmp / "bag"))])
     markers = GameMarkersNode(context=context, parameter_overrides=[Parameter("period_steps", value=10)])
     fleet = CavFleetNode(executor, context=context)
     bridge = SumoBridgeNode(context=context, parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])

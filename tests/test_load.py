@@ -45,4 +45,5 @@ def test_a_run_beside_a_cpu_hog_loses_nothing(tmp_path):
     steps = round(json.loads((tmp_path / "ros" / "metrics.json").read_text())["sim_time_s"] / 0.02) + 1
     for topic in ("/clock", "/step", "/legacy_states", "/cav_states", "/radar"):
         assert counts[topic] == steps, topic
-    assert counts["/run_status"] == steps + 1  # and the final one that ends the run
+    # /run_status only when it changes, and the final one that ends the run
+    assert 2 <= counts["/run_status"] < steps

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rampgame_bringup.metrics import MetricsCollector, tripinfo_summary
-from rampgame_bringup.moves import FUEL_PER_CO2, METERS_PER_MILE, MovesModel
+from sumo_bridge.metrics import MetricsCollector, tripinfo_summary
+from sumo_bridge.moves import FUEL_PER_CO2, METERS_PER_MILE, MovesModel
 from rampgame_bringup.report import mean_ci
 from sumo_bridge.core import BridgeCore
 from sumo_bridge.scenario import ScenarioConfig

@@ -38,7 +38,7 @@ def test_keys_drive_the_human_vehicle_in_the_recorded_states(ros_context, tmp_pa
     values.update({"output_dir": str(tmp_path / "bridge"), "startup_timeout": 10.0, "observers": 1})
     executor = EventsExecutor(context=ros_context)
     recorder = RecorderNode(context=ros_context, parameter_overrides=[
-        Parameter("output_dir", value=str(tmp_path / "rec")), Parameter("bag", value=str(tmp_path / "bag"))])
+        Parameter("bag", value=str(tmp_path / "bag"))])
     fleet = CavFleetNode(executor, context=ros_context)
     bridge = SumoBridgeNode(context=ros_context, parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
     speeds: dict[int, tuple[float, int]] = {}

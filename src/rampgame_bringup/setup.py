@@ -13,7 +13,6 @@ setup(
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml")),
         ("share/" + package_name + "/config/stress", glob("config/stress/*.yaml")),
-        ("share/" + package_name + "/data/moves", glob("data/moves/*")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
@@ -25,6 +24,7 @@ setup(
         "console_scripts": [
             "rampgame = rampgame_bringup.cli:main",
             "run_recorder = rampgame_bringup.recorder_node:main",
+            "composed_graph = rampgame_bringup.composed:main",
             "teleop = rampgame_bringup.teleop_node:main",
             "game_markers = rampgame_bringup.markers_node:main",
             "run_dashboard = rampgame_bringup.dashboard:main",

@@ -5,8 +5,8 @@ from __future__ import annotations
 from pathlib import Path
 
 from rampgame_bringup.bag import read_messages
-from rampgame_bringup.metrics import MetricsCollector
-from rampgame_bringup.moves import MovesModel
+from sumo_bridge.metrics import MetricsCollector
+from sumo_bridge.moves import MovesModel
 from sumo_bridge.protocol import TOPIC_CAV_STATES, TOPIC_LEGACY_STATES, TOPIC_SCENARIO
 
 

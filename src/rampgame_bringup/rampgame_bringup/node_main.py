@@ -8,13 +8,15 @@ from collections.abc import Callable
 
 import rclpy
 from rclpy.executors import ExternalShutdownException
+from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
 
 def run_node(argv: list[str] | None, prog: str, description: str, make_node: Callable[[], Node]) -> Node:
-    """Parse ``--help``, init rclpy, build the node (a ValueError: message and exit 2), spin it until
-    its ``done`` flag, Ctrl-C or shutdown, then destroy it and shut rclpy down; returns the node."""
+    """Parse ``--help``, init rclpy, build the node (a ValueError: message and exit 2), spin it on an
+    EventsExecutor until its ``done`` flag, Ctrl-C or shutdown, then destroy it and shut rclpy down;
+    returns the node."""
     argv = sys.argv if argv is None else argv
     argparse.ArgumentParser(prog=prog, description=description).parse_args(remove_ros_args(argv)[1:])
     rclpy.init(args=argv)
@@ -24,9 +26,11 @@ def run_node(argv: list[str] | None, prog: str, description: str, make_node: Cal
         print(f"{prog}: {error}", file=sys.stderr)
         rclpy.try_shutdown()
         sys.exit(2)
+    executor = EventsExecutor()
+    executor.add_node(node)
     try:
         while rclpy.ok() and not node.done:
-            rclpy.spin_once(node, timeout_sec=0.1)
+            executor.spin_once(timeout_sec=0.1)
     except (KeyboardInterrupt, ExternalShutdownException):
         pass
     finally:

@@ -1,17 +1,17 @@
-"""The ``run_recorder`` node: metrics from the graph's ground-truth topics, and the bag.
+"""The ``run_recorder`` node: every topic of the graph into an MCAP rosbag2, losslessly.
 
-It pairs /legacy_states and /cav_states of each step into the MetricsCollector (the same
-one direct mode feeds from StepData) and, with ``bag`` set, writes every topic of the graph
-to an MCAP rosbag2. Every ``RECORDER_PROGRESS_EVERY`` steps it tells the bridge on
-/recorder/progress how far it has every step whole, and the bridge runs no further ahead than
-its ``recorder_window``: a recorder on a loaded machine slows the run instead of losing samples.
-When /run_status says the run finished it writes ``<output_dir>/recorder_metrics.json``, closes
-the bag and exits.
+It subscribes with ``raw=True`` and writes the serialised CDR bytes straight into the bag with
+their schemas, as rosbag2 does: no message is deserialised but the final /run_status. Every
+``RECORDER_PROGRESS_EVERY`` steps it tells the bridge on /recorder/progress the last step whose
+per-step messages it holds (each of those topics has one reliable writer, the bridge, publishing
+once per step, so its count of messages is the count of steps), and the bridge runs no further
+ahead than its ``recorder_window``: a recorder on a loaded machine slows the run instead of
+losing samples. The run's metrics are the bridge's (it computes them from its own data); when
+/run_status says the run finished the recorder closes the bag and exits.
 """
 
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 
@@ -24,8 +24,6 @@ from std_msgs.msg import UInt64
 from visualization_msgs.msg import MarkerArray
 
 from rampgame_bringup.bag import BagWriter
-from rampgame_bringup.metrics import MetricsCollector
-from rampgame_bringup.moves import MovesModel
 from rampgame_bringup.node_main import run_node
 from sumo_bridge import protocol as p
 
@@ -46,83 +44,46 @@ RECORDED = {
 }
 
 
-class StatesPairer:
-    """Feeds a collector with each step's legacy and CAV states, in step order."""
-
-    def __init__(self) -> None:
-        self.collector: MetricsCollector | None = None
-        self._pending: dict[int, dict[str, VehicleStates]] = {}
-        self.observed: set[int] = set()
-        self._whole = -1
-
-    def missing_steps(self) -> int:
-        """Steps from step 0 (every run starts there) to the last observed one that never became a
-        complete pair: a recorder that joined late or fell behind shows here."""
-        return (max(self.observed) + 1 - len(self.observed)) if self.observed else 0
-
-    def add(self, topic: str, msg: VehicleStates) -> bool:
-        """Take one state message; True when it completed its step's pair."""
-        parts = self._pending.setdefault(msg.step, {})
-        parts[topic] = msg
-        if len(parts) == 2 and self.collector is not None:
-            legacy, cavs = parts[p.TOPIC_LEGACY_STATES], parts[p.TOPIC_CAV_STATES]
-            del self._pending[msg.step]
-            self.observed.add(msg.step)
-            self.collector.observe(msg.step, [*legacy.id, *cavs.id], [*legacy.origin, *cavs.origin],
-                                   [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed])
-            return True
-        return False
-
-    def whole_until(self) -> int:
-        """The last step k such that every step 0..k is paired (-1 before step 0 is)."""
-        while self._whole + 1 in self.observed:
-            self._whole += 1
-        return self._whole
+# the bridge's topics published exactly once per step: their counts say which steps the bag holds
+PER_STEP = (p.TOPIC_CLOCK, p.TOPIC_STEP, p.TOPIC_LEGACY_STATES, p.TOPIC_CAV_STATES, p.TOPIC_RADAR)
 
 
 class RecorderNode(Node):
-    """Records the run: metrics always, the bag when ``bag`` is a path."""
+    """Writes every recorded topic of the run into the bag at ``bag``."""
 
     def __init__(self, **kwargs) -> None:
         super().__init__("run_recorder", **kwargs)
-        self.declare_parameter("output_dir", "results/run")
         self.declare_parameter("bag", "")
-        self.output_dir = Path(self.get_parameter("output_dir").value)
-        self.output_dir.mkdir(parents=True, exist_ok=True)
         bag = self.get_parameter("bag").value
-        self.bag = BagWriter(Path(bag)) if bag else None
-        self.pairer = StatesPairer()
+        if not bag:
+            raise ValueError("the bag parameter (the bag's path) is required")
+        self.bag: BagWriter | None = BagWriter(Path(bag))
+        self.counts = dict.fromkeys(PER_STEP, 0)
         self.done = False
         self._pub_progress = self.create_publisher(UInt64, p.TOPIC_RECORDER_PROGRESS, p.STEP_QOS)
         for topic, (msg_type, type_name, qos) in RECORDED.items():
-            self.create_subscription(msg_type, topic, self._callback(topic, msg_type, type_name), qos, raw=True)
+            self.create_subscription(msg_type, topic, self._callback(topic, type_name), qos, raw=True)
 
-    def _callback(self, topic: str, msg_type, type_name: str):
+    def whole_until(self) -> int:
+        """The last step k such that the bag holds every per-step message of steps 0..k (-1: none yet)."""
+        return min(self.counts.values()) - 1
+
+    def _callback(self, topic: str, type_name: str):
+        counted = topic in self.counts
+
         def on_message(data: bytes) -> None:
-            if self.bag is not None:
-                self.bag.write(topic, type_name, time.time_ns(), data)
-            if topic in (p.TOPIC_LEGACY_STATES, p.TOPIC_CAV_STATES):
-                state = deserialize_message(data, msg_type)
-                if self.pairer.add(topic, state) and state.step % p.RECORDER_PROGRESS_EVERY == 0:
-                    self._pub_progress.publish(UInt64(data=max(0, self.pairer.whole_until())))
-            elif topic == p.TOPIC_SCENARIO:
-                info = deserialize_message(data, msg_type)
-                self.pairer.collector = MetricsCollector(info.step_length, info.merge_zone_length)
-            elif topic == p.TOPIC_RUN_STATUS and deserialize_message(data, msg_type).finished:
-                self._finish()
+            if self.bag is None:
+                return
+            self.bag.write(topic, type_name, time.time_ns(), data)
+            if counted:
+                self.counts[topic] += 1
+                whole = self.whole_until()
+                if whole >= 0 and whole % p.RECORDER_PROGRESS_EVERY == 0 and self.counts[topic] == whole + 1:
+                    self._pub_progress.publish(UInt64(data=whole))
+            elif topic == p.TOPIC_RUN_STATUS and deserialize_message(data, RunStatus).finished:
+                self.done = True
+                self.close_bag()
         return on_message
-
-    def _finish(self) -> None:
-        if self.done:
-            return
-        self.done = True
-        collector = self.pairer.collector
-        result = collector.result(MovesModel.load()) if collector else {}
-        result["recorder_missing_steps"] = self.pairer.missing_steps()
-        if collector:
-            collector.write_trajectories(self.output_dir / "trajectories.npz")
-        (self.output_dir / "recorder_metrics.json").write_text(json.dumps(result) + "\n")
-        self.close_bag()
 
     def close_bag(self) -> None:
         """Finish the bag (also on interruption)."""
@@ -138,5 +99,5 @@ class RecorderNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of ``run_recorder``."""
-    run_node(args, "run_recorder", "Record a run's metrics (and with the bag parameter, every topic to an "
-             "MCAP rosbag2).", RecorderNode)
+    run_node(args, "run_recorder", "Record every topic of the run into an MCAP rosbag2 at the path "
+             "given by the bag parameter.", RecorderNode)

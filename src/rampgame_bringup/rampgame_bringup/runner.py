@@ -22,10 +22,10 @@ from pathlib import Path
 import yaml
 
 from rampgame_bringup.direct import DirectAgents, run_direct
-from rampgame_bringup.metrics import MetricsCollector, tripinfo_summary
-from rampgame_bringup.moves import MovesModel
+from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, MetricsCollector, tripinfo_summary
+from sumo_bridge.moves import MovesModel
 from rampgame_cav.strategy import StrategyConfig, strategy_factory
-from sumo_bridge.core import BridgeCore, StepData
+from sumo_bridge.core import BridgeCore
 from sumo_bridge.config_tree import flatten
 from sumo_bridge.demand import departures, with_human_driver
 from sumo_bridge.frame import build_frame
@@ -33,6 +33,7 @@ from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.simulation import sumo_version
 
 MODES = ("ros", "direct")
+GRAPHS = ("processes", "composed")  # ros mode: one process per node (ros2 run), or all nodes in one process
 AUTO_DOMAINS = (1, 100)  # [from, to): a run without ROS_DOMAIN_ID gets a random domain of these
 
 
@@ -51,6 +52,7 @@ class RunSpec:
     strategy_config: Path | None = None
     bag: Path | None = None
     fleets: int = 1
+    graph: str = "processes"
     domain_id: int | None = None
     markers: bool = False       # ros mode: publish /game_markers (and record them in the bag)
     dashboard: bool = False     # ros mode: the live dashboard line on the terminal
@@ -78,6 +80,10 @@ class RunSpec:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
         if (self.markers or self.dashboard) and self.mode != "ros":
             raise ValueError("--markers and --dashboard show the DDS graph: they need --mode ros")
+        if self.graph not in GRAPHS:
+            raise ValueError(f"graph must be one of {GRAPHS}, got {self.graph!r}")
+        if self.graph != "processes" and self.mode != "ros":
+            raise ValueError("--graph composed arranges the DDS graph: it needs --mode ros")
         if self.fleets < 1:
             raise ValueError(f"fleets must be >= 1, got {self.fleets}")
         if self.bag is not None:
@@ -164,19 +170,14 @@ def run_direct_mode(spec: RunSpec) -> dict:
     start = time.monotonic()
     core = BridgeCore(scenario, spec.out / "sumo")
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
-
-    def observe(data: StepData) -> None:
-        collector.observe(data.step, data.ids, data.origin.tolist(), data.lane.tolist(), data.s.tolist(),
-                          data.speed.tolist())
-
     try:
-        run_direct(core, DirectAgents(core, spec.strategy, spec.strategy_parameters()), observe)
+        run_direct(core, DirectAgents(core, spec.strategy, spec.strategy_parameters()), collector.observe_data)
     finally:
         core.close()
     summary = {"steps": core.current.step, "sim_time_s": core.current.time, "truncated": core.truncated,
                **vars(core.counters)}
     collected = collector.result(MovesModel.load())
-    collector.write_trajectories(spec.out / "trajectories.npz")
+    collector.write_trajectories(spec.out / TRAJECTORIES_FILE)
     metrics = assemble_metrics(spec, scenario, collected, summary, core.tripinfo_file,
                                lambda v: 1 if core.is_ramp_vehicle(v) else 0, time.monotonic() - start)
     write_json(spec.out / "metrics.json", metrics)
@@ -229,7 +230,8 @@ def start_graph(spec: RunSpec, launch_script: Path, log) -> subprocess.Popen:
     Its DDS domain is ``spec.domain_id`` (see :func:`reserved_domain`), else the caller's; named in the log."""
     spec.out.mkdir(parents=True, exist_ok=True)
     params = ros_parameter_file(spec, spec.out / "graph_params.yaml")
-    command = [str(launch_script), "--params", str(params), "--out", str(spec.out), "--fleets", str(spec.fleets)]
+    command = [str(launch_script), "--params", str(params), "--out", str(spec.out), "--graph", spec.graph,
+               "--fleets", str(spec.fleets)]
     if spec.bag:
         command += ["--bag", str(spec.bag)]
     command += ["--markers"] * spec.markers + ["--dashboard"] * spec.dashboard
@@ -264,15 +266,14 @@ def run_ros_mode(spec: RunSpec, launch_script: Path) -> dict:
 
 
 def ros_metrics(spec: RunSpec, code: int, wall: float) -> dict:
-    """metrics.json of a finished graph run from the bridge's summary and the recorder's metrics."""
+    """metrics.json of a finished graph run from the bridge's summary and metrics."""
     if code != 0:
         raise RuntimeError(f"the ROS graph exited with {code}; see {spec.out / 'graph.log'}")
     scenario = spec.scenario()
-    summary = json.loads((spec.out / "sumo" / "bridge_summary.json").read_text())
-    collected = json.loads((spec.out / "recorder_metrics.json").read_text())
-    if collected.get("recorder_missing_steps"):
-        raise RuntimeError(f"the recorder lost {collected['recorder_missing_steps']} steps of vehicle states "
-                           f"(it fell behind the bridge): metrics would be wrong, so none are written")
+    bridge_out = spec.out / "sumo"
+    summary = json.loads((bridge_out / "bridge_summary.json").read_text())
+    collected = json.loads((bridge_out / COLLECTED_FILE).read_text())
+    (bridge_out / TRAJECTORIES_FILE).replace(spec.out / TRAJECTORIES_FILE)
     origin = {d.vehicle_id: d.origin for d in _departures(scenario)}
     metrics = assemble_metrics(spec, scenario, collected, summary, spec.out / "sumo" / "tripinfo.xml",
                                lambda v: origin.get(v, 0), wall)

@@ -1,4 +1,5 @@
-# Progress and health counters of the running scenario, on /run_status once per step.
+# Progress and health counters of the running scenario, on /run_status at step 0, whenever one of
+# them changes, and once more with finished = true at the end of the run.
 
 std_msgs/Header header          # stamp = simulation time of step k
 uint64 step                     # step id k

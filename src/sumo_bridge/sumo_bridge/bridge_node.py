@@ -6,7 +6,9 @@ has arrived on /cav_commands, applies them and steps SUMO. A CAV whose command i
 when ``bridge.command_timeout`` (wall clock) expires becomes an *orphan*: SUMO's driver model
 drives it and the bridge stops waiting for it, so a dead or stalled host costs one timeout,
 not one per step, and the run never hangs. Any command for an orphan (a restarted host
-catching up) makes the bridge wait for it again. Parameters: the scenario tree under
+catching up) makes the bridge wait for it again. The run's metrics are computed here, from the
+same per-step data direct mode uses (``collected_metrics.json`` and ``trajectories.npz`` in
+``output_dir``), so they never depend on a subscriber keeping up. Parameters: the scenario tree under
 ``scenario.*`` (see :mod:`sumo_bridge.scenario`), ``output_dir``, and ``agent_hosts``: the
 number of agent processes whose /step subscription and /cav_commands publisher must be
 discovered before step 0 is published (``startup_timeout`` bounds that wait).
@@ -35,6 +37,8 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import UInt64
 
 from sumo_bridge.core import BridgeCore, Command, DriverInput as DriverInputRecord, StepData
+from sumo_bridge.metrics import MetricsCollector
+from sumo_bridge.moves import MovesModel
 from sumo_bridge.parameters import config_mapping_from_parameters, declare_config_parameters
 from sumo_bridge.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, RECORDER_PROGRESS_EVERY, STEP_QOS,
                                   TOPIC_CAV_STATES, TOPIC_CLOCK, TOPIC_RECORDER_PROGRESS,
@@ -104,6 +108,12 @@ def step_info(data: StepData, step_length: float) -> StepInfo:
     return msg
 
 
+def status_counts(msg: RunStatus) -> tuple[int, ...]:
+    """What a RunStatus reports, without its step: /run_status goes out when this changes."""
+    return (msg.vehicles_in_network, msg.cavs_controlled, msg.collisions, msg.fallback_steps, msg.orphaned_cavs,
+            msg.rejected_commands, msg.clamped_commands, msg.finished)
+
+
 def commands_from(msg: CavCommands) -> tuple[list[Command], list[tuple[str, str, int]]]:
     """Commands and V2V declarations of one CavCommands batch (ragged arrays are cut short)."""
     n = min(len(msg.vehicle_id), len(msg.acceleration), len(msg.target_lane), len(msg.role))
@@ -142,6 +152,7 @@ class SumoBridgeNode(Node):
         self.output_dir = Path(self.get_parameter("output_dir").value)
         self.core = BridgeCore(scenario, self.output_dir)
         self.scenario = scenario
+        self.metrics = MetricsCollector(scenario.bridge.step_length, self.core.frame.merge_zone_length)
         self.done = False
         self._pub_clock = self.create_publisher(Clock, TOPIC_CLOCK, CLOCK_QOS)
         self._pub_legacy = self.create_publisher(VehicleStates, TOPIC_LEGACY_STATES, STEP_QOS)
@@ -173,6 +184,7 @@ class SumoBridgeNode(Node):
             self.create_subscription(UInt64, TOPIC_RECORDER_PROGRESS, self._on_recorder_progress, STEP_QOS)
         self._startup_deadline = time.monotonic() + self.get_parameter("startup_timeout").value
         self.started = False
+        self._status_published: tuple[int, ...] | None = None  # the counts of the last /run_status sent
         self._publish_scenario()
         self._timer = self.create_timer(0.001, self._tick)
         self.get_logger().info(f"scenario ready: {len(self.core.departures)} vehicles, "
@@ -321,12 +333,17 @@ class SumoBridgeNode(Node):
 
     def _publish_step(self) -> None:
         data = self.core.current
+        self.metrics.observe_data(data)
         self._pub_clock.publish(Clock(clock=stamp(data.time)))
         self._pub_legacy.publish(vehicle_states(data, ~data.is_cav))
         self._pub_cavs.publish(vehicle_states(data, data.is_cav))
         self._pub_radar.publish(radar_detections(data))
         self._pub_step.publish(step_info(data, self.scenario.bridge.step_length))
-        self._pub_status.publish(self._status(finished=False))
+        status = self._status(finished=False)
+        counts = status_counts(status)
+        if counts != self._status_published:  # a status topic says what changed, not every tick
+            self._pub_status.publish(status)
+            self._status_published = counts
         self._deadline = time.monotonic() + self.scenario.bridge.command_timeout
 
     def _status(self, finished: bool) -> RunStatus:
@@ -360,6 +377,7 @@ class SumoBridgeNode(Node):
         summary = {"steps": self.core.current.step, "sim_time_s": self.core.current.time,
                    "truncated": self.core.truncated, **vars(self.core.counters)}
         (self.output_dir / "bridge_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
+        self.metrics.write(self.output_dir, MovesModel.load())
         self.get_logger().info(f"run finished at t = {self.core.current.time:.2f} s: {summary}")
 
     def destroy_node(self) -> None:

@@ -1,7 +1,7 @@
 """Per-class metrics of one run from the per-step vehicle states (paper, Tables 4-5).
 
-A :class:`MetricsCollector` observes every step's ground truth (from StepData in direct mode,
-from /legacy_states + /cav_states in the ROS graph, or from a recorded bag) and accumulates:
+A :class:`MetricsCollector` observes every step's ground truth (from the bridge's own StepData,
+in direct mode and in the ROS graph alike, or from a recorded bag) and accumulates:
 vehicle-miles and vehicle-hours per class (ramp / mainline, by where the vehicle entered),
 each vehicle's 1 Hz speed trace (for MOVES fuel), stops, time-to-collision to the leader,
 and where ramp vehicles merged. Sums are exact per step (``math.fsum``), so the result does
@@ -10,6 +10,7 @@ not depend on the order vehicles arrive in: both modes give the same bytes.
 
 from __future__ import annotations
 
+import json
 import math
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
@@ -18,12 +19,15 @@ from pathlib import Path
 
 import numpy as np
 
-from rampgame_bringup.moves import METERS_PER_MILE, MovesModel
+from sumo_bridge.core import StepData
+from sumo_bridge.moves import METERS_PER_MILE, MovesModel
 
 LANE_RAMP = -1
 CLASSES = {0: "mainline", 1: "ramp"}
 STOP_SPEED = 0.1  # m/s
 TTC_LOW = 1.5     # s, counted as a low-TTC vehicle-step
+COLLECTED_FILE = "collected_metrics.json"
+TRAJECTORIES_FILE = "trajectories.npz"
 ZONE_END_REACH = 10.0  # m: an unmerged ramp vehicle this close to the end of the merging zone is "at the end"
 
 
@@ -91,6 +95,11 @@ class MetricsCollector:
         self._observe_ttc(np.asarray(lane, dtype=np.int64), np.asarray(s, dtype=float),
                           np.asarray(speed, dtype=float))
 
+    def observe_data(self, data: StepData) -> None:
+        """One step of the bridge's own data."""
+        self.observe(data.step, data.ids, data.origin.tolist(), data.lane.tolist(), data.s.tolist(),
+                     data.speed.tolist())
+
     def _observe_ttc(self, lane: np.ndarray, s: np.ndarray, speed: np.ndarray) -> None:
         if len(s) < 2:
             return
@@ -143,6 +152,11 @@ class MetricsCollector:
         out["safety"] = {"min_ttc_s": self.min_ttc, "low_ttc_vehicle_steps": self.low_ttc_steps,
                          "max_zone_end_wait_s": self.max_zone_end_wait_steps * self.step_length}
         return out
+
+    def write(self, folder: Path, moves: MovesModel) -> None:
+        """The run's collected metrics (``COLLECTED_FILE``) and its 1 Hz trajectories into ``folder``."""
+        (folder / COLLECTED_FILE).write_text(json.dumps(self.result(moves)) + "\n")
+        self.write_trajectories(folder / TRAJECTORIES_FILE)
 
 
 @dataclass(frozen=True)

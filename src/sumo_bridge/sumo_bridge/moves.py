@@ -1,7 +1,7 @@
 """Fuel from a 1 Hz speed trace the way the paper did (US EPA MOVES operating-mode binning).
 
 Rates and road-load coefficients: MOVESTAR (Wang, Wu, Scora, arXiv:2008.04986), shipped in
-``share/rampgame_bringup/data/moves``. Method: scaled tractive power per second from speed and
+``share/sumo_bridge/data/moves``. Method: scaled tractive power per second from speed and
 acceleration (central difference), an operating mode per second, that mode's CO2 rate for one
 second, fuel from the carbon balance of gasoline, divided by the distance in miles.
 """
@@ -23,7 +23,7 @@ PASSENGER_CAR = 21
 
 def data_dir() -> Path:
     """Folder of the installed MOVES CSV files."""
-    return Path(get_package_share_directory("rampgame_bringup")) / "data" / "moves"
+    return Path(get_package_share_directory("sumo_bridge")) / "data" / "moves"
 
 
 @dataclass(frozen=True)
