@@ -12,7 +12,7 @@ import signal
 import sys
 from pathlib import Path
 
-from rampgame_bringup.runner import MODES, RunSpec, run_direct_mode, run_ros_mode
+from rampgame_bringup.runner import GRAPHS, MODES, RunSpec, run_direct_mode, run_ros_mode
 
 def launch_script() -> Path:
     """scripts/launch.sh of the checkout: RAMPGAME_REPO (scripts/env.sh, the Docker image) if set, else the
@@ -36,7 +36,7 @@ def executable(package: str, name: str) -> list[str]:
 
 
 def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--mode", choices=MODES, default="ros", help="ros: the DDS graph as processes; "
+    parser.add_argument("--mode", choices=MODES, default="ros", help="ros: the DDS graph (see --graph); "
                         "direct: bridge core and agents in this process (default ros)")
     parser.add_argument("--duration", type=float, default=1800.0, help="demand window, s (default 1800)")
     parser.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
@@ -44,7 +44,10 @@ def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
                         "(default game_theory)")
     parser.add_argument("--strategy-config", type=Path, help="strategy parameter YAML (default: the paper's "
                         "Table 3 and docs/algorithm.md)")
-    parser.add_argument("--fleets", type=int, default=1, help="cav_fleet processes in ros mode (default 1)")
+    parser.add_argument("--fleets", type=int, default=1, help="cav_fleet nodes (partitions) in ros mode (default 1)")
+    parser.add_argument("--graph", choices=GRAPHS, default="processes", help="ros mode: processes, one process per "
+                        "node as ros2 run starts them; composed, every node in one process on one executor, still "
+                        "over DDS (default processes)")
     parser.add_argument("--markers", action="store_true", help="ros mode: publish the game as MarkerArray on "
                         "/game_markers (recorded in the bag)")
 
@@ -53,6 +56,7 @@ def _spec_from(args: argparse.Namespace, demand: float, penetration: float, seed
     return RunSpec(demand=demand, penetration=penetration, seed=seed, out=out, duration=args.duration,
                    mode=args.mode, config=args.config, strategy=args.strategy,
                    strategy_config=args.strategy_config, bag=getattr(args, "bag", None), fleets=args.fleets,
+                   graph=args.graph,
                    markers=args.markers, dashboard=getattr(args, "dashboard", False))
 
 
@@ -114,7 +118,8 @@ def _sweep(args: argparse.Namespace) -> int:
         extra += ["--config", str(args.config)]
     if args.strategy_config:
         extra += ["--strategy-config", str(args.strategy_config)]
-    extra += ["--strategy", args.strategy, "--fleets", str(args.fleets), *["--markers"] * args.markers]
+    extra += ["--strategy", args.strategy, "--fleets", str(args.fleets), "--graph", args.graph,
+              *["--markers"] * args.markers]
     spec = SweepSpec(args.demands, args.penetrations, args.seeds, args.out, args.jobs, args.mode, args.duration,
                      args.force, tuple(extra))
     rows = run_sweep(spec)
