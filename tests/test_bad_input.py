@@ -56,6 +56,8 @@ CASES = {
         r"bridge.human_vehicle 'nobody' is not a vehicle of the demand \(e.g. main.1, "),
     "markers in direct mode": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--markers"],
                                r"need --mode ros"),
+    "composed graph in direct mode": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--graph",
+                                                 "composed"], r"--graph composed .* needs --mode ros"),
     "unreadable bag": (lambda d: ["analyze", str(d / "nothing_here")], r"not a readable rosbag2 folder"),
 }
 

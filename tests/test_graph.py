@@ -127,9 +127,10 @@ def _metrics(path) -> dict:
 
 
 @pytest.mark.slow
-def test_separate_processes_two_fleets_and_a_bag_match_direct_mode(tmp_path):
+@pytest.mark.parametrize("graph", ["processes", "composed"])
+def test_the_graph_with_two_fleets_and_a_bag_matches_direct_mode(graph, tmp_path):
     common = ["--demand", "3400", "--penetration", "0.7", "--seed", "2", "--duration", "40"]
-    ros = _cli("run", *common, "--mode", "ros", "--fleets", "2", "--bag", str(tmp_path / "bag"),
+    ros = _cli("run", *common, "--mode", "ros", "--graph", graph, "--fleets", "2", "--bag", str(tmp_path / "bag"),
                "--out", str(tmp_path / "ros"))
     assert ros.returncode == 0, ros.stderr + (tmp_path / "ros" / "graph.log").read_text()
     direct = _cli("run", *common, "--mode", "direct", "--out", str(tmp_path / "direct"))
@@ -137,12 +138,14 @@ def test_separate_processes_two_fleets_and_a_bag_match_direct_mode(tmp_path):
     ros_metrics, direct_metrics = _metrics(tmp_path / "ros" / "metrics.json"), _metrics(tmp_path / "direct" / "metrics.json")
     differing = {k: (ros_metrics[k], direct_metrics[k]) for k in ros_metrics if ros_metrics[k] != direct_metrics[k]}
     assert not differing
+    # the bag alone gives the bridge's metrics: it holds every step
     analyzed = json.loads(_cli("analyze", str(tmp_path / "bag")).stdout)
     assert analyzed == json.loads((tmp_path / "ros" / "sumo" / "collected_metrics.json").read_text())
-    with Reader(tmp_path / "bag") as reader:  # one /clock per published step, none lost
+    with Reader(tmp_path / "bag") as reader:  # one message per published step on every per-step topic
         counts = {c.topic: c.msgcount for c in reader.connections}
     steps = round(json.loads((tmp_path / "ros" / "metrics.json").read_text())["sim_time_s"] / 0.02) + 1
-    assert counts["/clock"] == counts["/step"] == counts["/cav_states"] == steps
+    per_step = ("/clock", "/step", "/cav_states", "/legacy_states", "/radar")
+    assert {topic: counts[topic] for topic in per_step} == dict.fromkeys(per_step, steps)
 
 
 def test_same_seed_same_bytes_other_seed_other_numbers(tmp_path):

@@ -113,6 +113,7 @@ class CavFleetNode(Node):
         self._only = self.get_parameter("vehicle_id").value
         self._excluded = {v for v in self.get_parameter("excluded_vehicles").value.split(",") if v}
         self._bridge_timeout = self.get_parameter("bridge_timeout").value
+        self._hosted: dict[str, bool] = {}  # vehicle id -> whether this fleet hosts it (fixed per id)
         self.geometry: Geometry | None = None
         self.agents: dict[str, CavAgentNode] = {}
         self.buffer = StepBuffer()
@@ -139,9 +140,14 @@ class CavFleetNode(Node):
 
     def hosts(self, vehicle_id: str) -> bool:
         """Whether this fleet hosts the CAV."""
-        if self._only:
-            return vehicle_id == self._only
-        return vehicle_id not in self._excluded and partition_of(vehicle_id, self._count) == self._index
+        ours = self._hosted.get(vehicle_id)
+        if ours is None:
+            if self._only:
+                ours = vehicle_id == self._only
+            else:
+                ours = vehicle_id not in self._excluded and partition_of(vehicle_id, self._count) == self._index
+            self._hosted[vehicle_id] = ours
+        return ours
 
     # -- inputs -------------------------------------------------------------------------
     def _on_scenario(self, msg: ScenarioInfo) -> None:
@@ -207,6 +213,7 @@ class CavFleetNode(Node):
             return False
         ours = [v for v in info.active_cavs if self.hosts(v)]
         for vehicle_id in info.left:
+            self._hosted.pop(vehicle_id, None)
             agent = self.agents.pop(vehicle_id, None)
             if agent is not None:
                 self._executor.remove_node(agent)
@@ -237,6 +244,7 @@ class CavFleetNode(Node):
                                partition_count=0 if self._only else self._count)
         invitations, responses = GameInvitations(step=k), GameResponses(step=k)
         decisions = GameDecisions(step=k)
+        report_games = self._pub_decisions.get_subscription_count() > 0  # observers only: built when one listens
         commands.header.stamp = invitations.header.stamp = responses.header.stamp = decisions.header.stamp = \
             self._stamp(k)
         for vehicle_id in ours:
@@ -258,7 +266,7 @@ class CavFleetNode(Node):
                 commands.v2v_sender.append(m.sender)
                 commands.v2v_recipient.append(m.recipient)
                 commands.v2v_kind.append(int(m.kind))
-            for g in d.games:
+            for g in d.games if report_games else ():
                 decisions.decisions.append(GameDecision(
                     ego=vehicle_id, competitor=g.competitor, game_type=int(g.game_type), role=int(g.role),
                     ego_cost_lead=g.ego_cost_lead, ego_cost_follow=g.ego_cost_follow,

@@ -334,8 +334,12 @@ class SumoBridgeNode(Node):
     def _publish_step(self) -> None:
         data = self.core.current
         self.metrics.observe_data(data)
-        self._pub_clock.publish(Clock(clock=stamp(data.time)))
-        self._pub_legacy.publish(vehicle_states(data, ~data.is_cav))
+        # topics only observers read (a recorder, a viewer, use_sim_time nodes) are built when one is matched:
+        # on a volatile topic a sample nobody is matched to read is lost anyway
+        if self._pub_clock.get_subscription_count():
+            self._pub_clock.publish(Clock(clock=stamp(data.time)))
+        if self._pub_legacy.get_subscription_count():
+            self._pub_legacy.publish(vehicle_states(data, ~data.is_cav))
         self._pub_cavs.publish(vehicle_states(data, data.is_cav))
         self._pub_radar.publish(radar_detections(data))
         self._pub_step.publish(step_info(data, self.scenario.bridge.step_length))
