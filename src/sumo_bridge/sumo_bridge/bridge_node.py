@@ -268,11 +268,14 @@ class SumoBridgeNode(Node):
     def _start_when_agents_ready(self) -> None:
         hosts = self._agent_hosts
         # matched readers of our own writers, not just discovered nodes: a sample published before a
-        # reader is matched is lost to it (the fleets read /cav_states too, the observers both state topics)
-        ready = (self._pub_step.get_subscription_count() >= hosts and self.count_publishers(TOPIC_COMMANDS) >= hosts
-                 and self._pub_cavs.get_subscription_count() >= hosts + self._observers
-                 and self._pub_legacy.get_subscription_count() >= self._observers
-                 and self._pub_status.get_subscription_count() >= hosts + self._observers)
+        # reader is matched is lost to it (the fleets read /step, /cav_states and /radar; a recorder every
+        # per-step topic, and counts them from step 0)
+        observers = self._observers
+        readers = ((self._pub_step, hosts + observers), (self._pub_cavs, hosts + observers),
+                   (self._pub_radar, hosts + observers), (self._pub_status, hosts + observers),
+                   (self._pub_legacy, observers), (self._pub_clock, observers))
+        ready = self.count_publishers(TOPIC_COMMANDS) >= hosts and all(
+            publisher.get_subscription_count() >= count for publisher, count in readers)
         if not ready and time.monotonic() < self._startup_deadline:
             return
         if not ready:
