@@ -99,13 +99,14 @@ class Radar:
         behind_ok &= (lane[behind_target] == target_lane) & (ego_s[:, None] - s[behind_target] <= cfg.rear_range)
         ahead_ok &= ahead_target != cav_index[:, None]
         behind_ok &= behind_target != cav_index[:, None]
-        # (n_cav, lanes, 2): front then rear per lane
-        targets = np.stack((ahead_target, behind_target), axis=2).reshape(n_cav, -1)
-        valid = np.stack((ahead_ok, behind_ok), axis=2).reshape(n_cav, -1)
-        sensors = np.broadcast_to(np.array([SENSOR_FRONT, SENSOR_REAR], dtype=np.uint8),
-                                  (n_cav, len(offsets), 2)).reshape(n_cav, -1)
-        slot = np.broadcast_to(np.arange(n_cav)[:, None], valid.shape)[valid]
-        target = targets[valid]
+        # (n_cav, lanes, 2): front then rear per lane; the valid ones in row-major order
+        targets = np.empty((n_cav, len(offsets), 2), dtype=np.int64)
+        targets[:, :, 0], targets[:, :, 1] = ahead_target, behind_target
+        valid = np.empty(targets.shape, dtype=bool)
+        valid[:, :, 0], valid[:, :, 1] = ahead_ok, behind_ok
+        slot, column = np.nonzero(valid.reshape(n_cav, -1))
+        target = targets.reshape(n_cav, -1)[slot, column]
+        sensor = np.where(column % 2 == 0, SENSOR_FRONT, SENSOR_REAR).astype(np.uint8)
         owner = cav_index[slot]
         # misses and noise drawn for every true target in a fixed order: deterministic per seed
         n = len(target)
@@ -115,7 +116,7 @@ class Radar:
         kept_counts = np.bincount(slot[detected], minlength=n_cav)
         first = np.cumsum(kept_counts) - kept_counts
         return RadarReturns(first.astype(np.uint32), kept_counts.astype(np.uint32), target[detected],
-                            sensors[valid][detected], distance[detected], range_rate[detected])
+                            sensor[detected], distance[detected], range_rate[detected])
 
 
 def _empty(n_cav: int) -> RadarReturns:
