@@ -1,53 +1,85 @@
-"""Micro-benchmark: time of one ``decide`` per CAV per step, for 1, 3, 5 and 20 competitors.
+"""The agents' decision time per step: the batched decide beside one ``decide`` per CAV.
 
-Run inside the workspace: ``source scripts/env.sh && python benchmarks/bench_decide.py``.
-Each case replays a ramp CAV beside a mainline stream whose every vehicle is a conflicting
-CAV (so every game is cooperative and every message is exchanged: the expensive path).
-Prints the median over repeats, and the implied cost of a fleet of 40 CAVs per 0.02 s step.
+Captures the inputs every CAV had in a direct-mode run (default: 3400 veh/h, 100 % CAVs, seed 1,
+the first 120 s of demand), then replays the same steps into a fresh batched
+:class:`~rampgame_cav.runtime.AgentHost` and a fresh per-CAV one, timing only their ``step``
+calls, alternately in this one invocation (the machine is shared: read the ratio). Prints the
+time per step, per CAV-step, the CAVs per step and the share of CAV-steps in a merging game.
+
+Run: ``source scripts/env.sh && python benchmarks/bench_decide.py``.
 """
 
 from __future__ import annotations
 
+import argparse
 import statistics
+import tempfile
 import time
+from pathlib import Path
 
-from rampgame_cav.strategy import (LANE_RAMP, Detection, EgoState, GameTheoryStrategy, Observation, Origin,
-                                   V2VKind, V2VMessage)
-
-
-def observations(competitors: int, steps: int) -> list[Observation]:
-    """A fixed sequence of observations: the ego with ``competitors`` CAVs in conflict."""
-    result = []
-    for step in range(steps):
-        ego = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, -60.0 + 0.01 * (step % 50), 18.0, 0.0, 5.0)
-        detections = tuple(Detection(f"main.{i}", 0, -8.0 + 16.0 * i / max(1, competitors - 1),
-                                     0.5, 5.0) for i in range(competitors))
-        v2v = tuple(V2VMessage(V2VKind.INVITATION, f"main.{i}", "ramp.1", step - 1, ego.s + d.distance, 18.5,
-                               0.0, 5.0, Origin.MAINLINE, 0, 0.8, 0.6)
-                    for i, d in enumerate(detections)) if step else ()
-        result.append(Observation(step, ego, detections, v2v))
-    return result
+from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_cav.runtime import AgentHost
+from rampgame_cav.strategy import StrategyConfig
+from sumo_bridge.core import BridgeCore
+from sumo_bridge.scenario import ScenarioConfig
 
 
-def time_per_decide(competitors: int, steps: int = 200, repeats: int = 15) -> float:
-    """Median seconds per ``decide`` over ``repeats`` replays of ``steps`` observations."""
-    sequence = observations(competitors, steps)
-    samples = []
-    for _ in range(repeats):
-        strategy = GameTheoryStrategy()
+def capture(scenario: ScenarioConfig, work: Path) -> tuple[DirectAgents, list[tuple]]:
+    """Every step's (step, CavRows, RadarRows, inbox) of a direct run."""
+    core = BridgeCore(scenario, work)
+    agents = DirectAgents(core)
+    steps: list[tuple] = []
+    host_step = agents.host.step
+
+    def recording(step, cavs, radar, inbox):
+        steps.append((step, cavs, radar, inbox))
+        return host_step(step, cavs, radar, inbox)
+
+    agents.host.step = recording
+    try:
+        run_direct(core, agents)
+    finally:
+        core.close()
+    return agents, steps
+
+
+def replay(host: AgentHost, steps: list[tuple]) -> float:
+    """Seconds spent in ``host.step`` over the captured steps."""
+    total = 0.0
+    for step, cavs, radar, inbox in steps:
         start = time.perf_counter()
-        for observation in sequence:
-            strategy.decide(observation)
-        samples.append((time.perf_counter() - start) / steps)
-    return statistics.median(samples)
+        host.step(step, cavs, radar, inbox)
+        total += time.perf_counter() - start
+    return total
 
 
 def main() -> None:
-    free = time_per_decide(0)
-    print(f"{'competitors':>12} {'us/decide':>10} {'x free-road':>12} {'40 CAVs, ms/step':>17}")
-    for n in (0, 1, 3, 5, 20):
-        t = free if n == 0 else time_per_decide(n)
-        print(f"{n:>12} {t * 1e6:>10.1f} {t / free:>12.2f} {40 * t * 1e3:>17.2f}")
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
+    parser.add_argument("--penetration", type=float, default=1.0, help="CAV share, 0..1 (default 1)")
+    parser.add_argument("--duration", type=float, default=120.0, help="demand window, s (default 120)")
+    parser.add_argument("--repeats", type=int, default=3, help="replays of each path (default 3)")
+    args = parser.parse_args()
+    scenario = ScenarioConfig().replace("demand", flow_veh_per_h=args.demand, penetration=args.penetration,
+                                        duration=args.duration, seed=1)
+    with tempfile.TemporaryDirectory() as work:
+        agents, steps = capture(scenario, Path(work))
+    steps = [s for s in steps if len(s[1].vehicle_id)]
+    cav_steps = sum(len(s[1].vehicle_id) for s in steps)
+    geometry = agents.geometry
+    playing = sum(((cavs.lane == -1) | (cavs.lane == 0)).__and__(cavs.s < geometry.merge_zone_length).sum()
+                  for _, cavs, _, _ in steps)
+    times: dict[bool, list[float]] = {True: [], False: []}
+    for _ in range(args.repeats):
+        for batched in (True, False):
+            times[batched].append(replay(AgentHost("game_theory", StrategyConfig(), geometry, batched), steps))
+    print(f"{len(steps)} steps with CAVs, {cav_steps / len(steps):.1f} CAVs per step, "
+          f"{100 * playing / cav_steps:.0f} % of CAV-steps where merging games are played")
+    print(f"{'path':>9} {'ms/step':>9} {'us/CAV-step':>12}")
+    for batched, label in ((True, "batched"), (False, "per-CAV")):
+        t = statistics.median(times[batched])
+        print(f"{label:>9} {1e3 * t / len(steps):>9.3f} {1e6 * t / cav_steps:>12.1f}")
+    print(f"per-CAV / batched: {statistics.median(times[False]) / statistics.median(times[True]):.2f}")
 
 
 if __name__ == "__main__":

@@ -1,6 +1,6 @@
 """Direct mode: the bridge core and every CAV's agent in one process, no DDS.
 
-The same BridgeCore and AgentRuntime as the ROS graph, fed the same values in the same
+The same BridgeCore and AgentHost as the ROS graph, fed the same values in the same
 order (radar slices, V2V deliveries sorted as the bridge lists them), so a scenario and seed
 give bit-identical results in both modes (tests/test_graph.py::test_direct_mode_equals_the_dds_graph); only
 the transport differs.
@@ -10,28 +10,29 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from rampgame_cav.runtime import AgentRuntime, detections_from_arrays, ego_state
-from rampgame_cav.strategy import Geometry, StrategyConfig, V2VMessage, strategy_factory
+import numpy as np
+
+from rampgame_cav.runtime import AgentHost
+from rampgame_cav.strategy import Geometry, StrategyConfig, V2VMessage
+from rampgame_cav.strategy.batch import CavRows, RadarRows
 from sumo_bridge.core import BridgeCore, Command, StepData
 
 
 class DirectAgents:
-    """Every CAV's AgentRuntime, driven from StepData in-process."""
+    """Every CAV's agent, driven from StepData in-process (``batched``: see :class:`AgentHost`)."""
 
     def __init__(self, core: BridgeCore, strategy: str = "game_theory",
-                 strategy_config: StrategyConfig | None = None) -> None:
+                 strategy_config: StrategyConfig | None = None, batched: bool = True) -> None:
         self.core = core
-        self._factory = strategy_factory(strategy)
-        self._config = strategy_config or StrategyConfig()
         frame = core.frame
         self.geometry = Geometry(frame.merge_zone_length, frame.mainline_lanes, core.scenario.bridge.step_length)
-        self.agents: dict[str, AgentRuntime] = {}
+        self.host = AgentHost(strategy, strategy_config or StrategyConfig(), self.geometry, batched)
         self._in_flight: dict[tuple[str, str, int, int], V2VMessage] = {}
 
     def step(self, data: StepData) -> tuple[list[Command], list[tuple[str, str, int]]]:
         """Every active CAV's command for ``data.step`` and the V2V they declare."""
         for vehicle_id in data.left:
-            self.agents.pop(vehicle_id, None)
+            self.host.forget(vehicle_id)
         inbox: dict[str, list[V2VMessage]] = {}
         for d in data.deliveries:
             inbox.setdefault(d.recipient, []).append(self._in_flight.pop((d.recipient, d.sender, d.kind, d.sent_step)))
@@ -40,25 +41,18 @@ class DirectAgents:
         for key in [k for k in self._in_flight if k[3] < horizon]:
             del self._in_flight[key]
         index = data.index()
+        rows = np.array([index[v] for v in data.active_cavs], dtype=np.int64)
+        cavs = CavRows(data.active_cavs, data.origin[rows], data.lane[rows], data.s[rows], data.speed[rows],
+                       data.acceleration[rows], data.length[rows])
         r = data.radar
-        track_ids = [data.ids[i] for i in r.target.tolist()]
-        lanes, lengths = data.lane[r.target].tolist(), data.length[r.target].tolist()
-        distances, range_rates = r.distance.tolist(), r.range_rate.tolist()
-        firsts, counts = r.first.tolist(), r.count.tolist()
+        radar = RadarRows(r.first, r.count, [data.ids[i] for i in r.target.tolist()], data.lane[r.target],
+                          r.distance, r.range_rate, data.length[r.target])
         commands, declared = [], []
-        for c, vehicle_id in enumerate(data.active_cavs):
-            agent = self.agents.get(vehicle_id)
-            if agent is None:
-                agent = self.agents[vehicle_id] = AgentRuntime(vehicle_id, self._factory(self._config), self.geometry)
-            i = index[vehicle_id]
-            ego = ego_state(vehicle_id, int(data.origin[i]), int(data.lane[i]), float(data.s[i]),
-                            float(data.speed[i]), float(data.acceleration[i]), float(data.length[i]))
-            detections = detections_from_arrays(track_ids, lanes, distances, range_rates, lengths, firsts[c], counts[c])
-            result = agent.step(data.step, ego, detections, tuple(inbox.get(vehicle_id, ())))
-            d = result.decision
-            commands.append(Command(data.step, vehicle_id, d.acceleration, d.target_lane, int(d.role),
+        for agent in self.host.step(data.step, cavs, radar, {k: tuple(v) for k, v in inbox.items()}):
+            d = agent.decision
+            commands.append(Command(data.step, agent.vehicle_id, d.acceleration, d.target_lane, int(d.role),
                                     signal_lane=d.signal_lane))
-            for m in result.sent:
+            for m in agent.sent:
                 self._in_flight[(m.recipient, m.sender, int(m.kind), data.step)] = m
                 declared.append((m.sender, m.recipient, int(m.kind)))
         return commands, declared

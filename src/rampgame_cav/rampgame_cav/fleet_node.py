@@ -15,6 +15,7 @@ import sys
 import time
 from collections import defaultdict
 
+import numpy as np
 import rclpy
 from rampgame_msgs.msg import (CavCommands, GameDecision, GameDecisions, GameInvitations, GameResponses,
                                RadarDetections, RunStatus, ScenarioInfo, StepInfo, VehicleStates)
@@ -24,8 +25,9 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.utilities import remove_ros_args
 
-from rampgame_cav.runtime import AgentRuntime, detections_from_arrays, ego_state
+from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import Geometry, Origin, StrategyConfig, V2VKind, V2VMessage, strategy_factory
+from rampgame_cav.strategy.batch import CavRows, RadarRows
 from sumo_bridge.protocol import (LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_DECISIONS,
                                   TOPIC_INVITATIONS, TOPIC_RADAR, TOPIC_RESPONSES, TOPIC_RUN_STATUS, TOPIC_SCENARIO,
                                   TOPIC_STEP, partition_of, stamp)
@@ -39,12 +41,12 @@ def node_name(vehicle_id: str) -> str:
 
 
 class CavAgentNode(Node):
-    """The agent of one CAV: a ROS node named after its vehicle, wrapping an AgentRuntime."""
+    """The agent of one CAV in the ROS graph: a node named after its vehicle (its decisions are computed by
+    the fleet's AgentHost, together with the other hosted CAVs')."""
 
-    def __init__(self, vehicle_id: str, runtime: AgentRuntime, **kwargs) -> None:
+    def __init__(self, vehicle_id: str, **kwargs) -> None:
         super().__init__(node_name(vehicle_id), start_parameter_services=False, enable_rosout=False, **kwargs)
         self.vehicle_id = vehicle_id
-        self.runtime = runtime
 
 
 class StepBuffer:
@@ -105,7 +107,9 @@ class CavFleetNode(Node):
         self._executor = executor
         strategy_file = self.get_parameter("strategy_file").value
         self.strategy_config = StrategyConfig.from_yaml(strategy_file) if strategy_file else StrategyConfig()
-        self._factory = strategy_factory(self.get_parameter("strategy").value)
+        self._strategy = self.get_parameter("strategy").value
+        strategy_factory(self._strategy)  # an unknown strategy is an error now, not at the first CAV
+        self.host: AgentHost | None = None  # made when the geometry is known (/scenario)
         self._index = self.get_parameter("partition_index").value
         self._count = self.get_parameter("partition_count").value
         if not 0 <= self._index < self._count:
@@ -151,7 +155,9 @@ class CavFleetNode(Node):
 
     # -- inputs -------------------------------------------------------------------------
     def _on_scenario(self, msg: ScenarioInfo) -> None:
-        self.geometry = Geometry(msg.merge_zone_length, int(msg.mainline_lanes), msg.step_length)
+        if self.geometry is None:
+            self.geometry = Geometry(msg.merge_zone_length, int(msg.mainline_lanes), msg.step_length)
+            self.host = AgentHost(self._strategy, self.strategy_config, self.geometry)
         self._try_compute()
 
     def _on_step_info(self, msg: StepInfo) -> None:
@@ -214,6 +220,7 @@ class CavFleetNode(Node):
         ours = [v for v in info.active_cavs if self.hosts(v)]
         for vehicle_id in info.left:
             self._hosted.pop(vehicle_id, None)
+            self.host.forget(vehicle_id)
             agent = self.agents.pop(vehicle_id, None)
             if agent is not None:
                 self._executor.remove_node(agent)
@@ -240,6 +247,13 @@ class CavFleetNode(Node):
             inbox[key[0]].append(self.buffer.v2v.pop(key))
         row = {vid: i for i, vid in enumerate(states.id)}
         block = {vid: i for i, vid in enumerate(radar.cav_id)}
+        rows = np.array([row[v] for v in ours], dtype=np.int64)
+        blocks = np.array([block[v] for v in ours], dtype=np.int64)
+        cavs = CavRows(ours, *(np.asarray(getattr(states, f))[rows]
+                               for f in ("origin", "lane", "s", "speed", "acceleration", "length")))
+        radar_rows = RadarRows(np.asarray(radar.first)[blocks], np.asarray(radar.count)[blocks], radar.track_id,
+                               np.asarray(radar.lane), np.asarray(radar.distance), np.asarray(radar.range_rate),
+                               np.asarray(radar.length))
         commands = CavCommands(step=k, host=self.get_fully_qualified_name(), partition_index=self._index,
                                partition_count=0 if self._only else self._count)
         invitations, responses = GameInvitations(step=k), GameResponses(step=k)
@@ -248,20 +262,16 @@ class CavFleetNode(Node):
         commands.header.stamp = invitations.header.stamp = responses.header.stamp = decisions.header.stamp = \
             self._stamp(k)
         for vehicle_id in ours:
-            agent = self.agents.get(vehicle_id) or self._create_agent(vehicle_id)
-            i, c = row[vehicle_id], block[vehicle_id]
-            ego = ego_state(vehicle_id, states.origin[i], states.lane[i], states.s[i], states.speed[i],
-                            states.acceleration[i], states.length[i])
-            detections = detections_from_arrays(radar.track_id, radar.lane, radar.distance, radar.range_rate,
-                                                radar.length, radar.first[c], radar.count[c])
-            result = agent.runtime.step(k, ego, detections, tuple(inbox.get(vehicle_id, ())))
-            d = result.decision
+            if vehicle_id not in self.agents:
+                self._create_agent(vehicle_id)
+        for agent in self.host.step(k, cavs, radar_rows, {v: tuple(m) for v, m in inbox.items()}):
+            vehicle_id, d = agent.vehicle_id, agent.decision
             commands.vehicle_id.append(vehicle_id)
             commands.acceleration.append(d.acceleration)
             commands.target_lane.append(CavCommands.NO_LANE_CHANGE if d.target_lane is None else d.target_lane)
             commands.role.append(int(d.role))
             commands.signal_lane.append(CavCommands.NO_LANE_CHANGE if d.signal_lane is None else d.signal_lane)
-            for m in result.sent:
+            for m in agent.sent:
                 _append_v2v(invitations if m.kind == V2VKind.INVITATION else responses, m)
                 commands.v2v_sender.append(m.sender)
                 commands.v2v_recipient.append(m.recipient)
@@ -284,8 +294,7 @@ class CavFleetNode(Node):
         return stamp(k * self.geometry.step_length)
 
     def _create_agent(self, vehicle_id: str) -> CavAgentNode:
-        strategy = self._factory(self.strategy_config)
-        agent = CavAgentNode(vehicle_id, AgentRuntime(vehicle_id, strategy, self.geometry), context=self.context)
+        agent = CavAgentNode(vehicle_id, context=self.context)
         self.agents[vehicle_id] = agent
         self._executor.add_node(agent)
         return agent

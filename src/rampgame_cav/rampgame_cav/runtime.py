@@ -1,56 +1,55 @@
-"""One CAV's agent, transport-free: what the fleet node and the direct runner both call.
+"""The agents of many CAVs, transport-free: what the fleet node and the direct runner both call.
 
-An :class:`AgentRuntime` turns the vehicle's own inputs of one step (its state, its radar
-slice, the V2V messages delivered to it) into a :class:`~rampgame_cav.strategy.Decision`
-and the V2V messages it sends, stamped with its own state. Nothing here knows whether the
-inputs came over DDS or from the simulator in-process, so the two modes compute the same
-numbers from the same inputs.
+An :class:`AgentHost` turns one step's inputs of the CAVs it hosts (their own states, their
+radar returns, the V2V messages delivered to each) into each CAV's
+:class:`~rampgame_cav.strategy.Decision` and the V2V messages it sends, stamped with its
+own state. Nothing here knows whether the inputs came over DDS or from the simulator
+in-process, so the two modes compute the same numbers from the same inputs. The built-in
+game-theory strategy is decided in one batched call (:mod:`rampgame_cav.strategy.batch`);
+any other strategy one ``decide`` per CAV.
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
 from dataclasses import dataclass
 
-from rampgame_cav.strategy import (Decision, Detection, EgoState, Geometry, MergingStrategy, Observation, Origin,
-                                   V2VMessage)
+from rampgame_cav.strategy import (Decision, GameTheoryStrategy, Geometry, Origin, StrategyConfig, V2VMessage,
+                                   strategy_factory)
+from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, Inbox, PerVehicleBatch, RadarRows
 
 
 @dataclass(slots=True)
 class AgentStep:
-    """What an agent produced at one step."""
+    """What one CAV's agent produced at one step."""
 
+    vehicle_id: str
     decision: Decision
     sent: list[V2VMessage]  # as they will be delivered (sender state of this step)
 
 
-def detections_from_arrays(track_id: Sequence[str], lane: Sequence[int], distance: Sequence[float],
-                           range_rate: Sequence[float], length: Sequence[float], first: int,
-                           count: int) -> tuple[Detection, ...]:
-    """The detections ``[first, first + count)`` of parallel radar arrays (RadarDetections layout)."""
-    return tuple([Detection(track_id[i], int(lane[i]), float(distance[i]), float(range_rate[i]), float(length[i]))
-                  for i in range(first, first + count)])
+class AgentHost:
+    """The decision loop of every CAV a host holds, around a merging strategy."""
 
-
-class AgentRuntime:
-    """The decision loop of one CAV around a merging strategy."""
-
-    def __init__(self, vehicle_id: str, strategy: MergingStrategy, geometry: Geometry) -> None:
-        self.vehicle_id = vehicle_id
-        self.strategy = strategy
+    def __init__(self, strategy: str, config: StrategyConfig, geometry: Geometry, batched: bool = True) -> None:
         self.geometry = geometry
+        factory = strategy_factory(strategy)
+        self._decider = GameTheoryBatch(config, geometry) if batched and factory is GameTheoryStrategy \
+            else PerVehicleBatch(factory, config, geometry)
 
-    def step(self, step: int, ego: EgoState, detections: tuple[Detection, ...],
-             inbox: tuple[V2VMessage, ...]) -> AgentStep:
-        """Decide step ``step`` and stamp the outgoing V2V with the ego's state."""
-        decision = self.strategy.decide(Observation(step, ego, detections, inbox, self.geometry))
-        sent = [V2VMessage(out.kind, ego.vehicle_id, out.recipient, step, ego.s, ego.speed, ego.acceleration,
-                           ego.length, ego.origin, ego.lane, out.cost_lead, out.cost_follow)
-                for out in decision.outgoing]
-        return AgentStep(decision, sent)
+    def step(self, step: int, cavs: CavRows, radar: RadarRows, inbox: Inbox) -> list[AgentStep]:
+        """Decide step ``step`` for every CAV of ``cavs`` and stamp their outgoing V2V with their states."""
+        result = []
+        for i, decision in enumerate(self._decider.decide(step, cavs, radar, inbox)):
+            vehicle_id = cavs.vehicle_id[i]
+            sent = []
+            if decision.outgoing:
+                s, speed, acceleration = float(cavs.s[i]), float(cavs.speed[i]), float(cavs.acceleration[i])
+                length, origin, lane = float(cavs.length[i]), Origin(int(cavs.origin[i])), int(cavs.lane[i])
+                sent = [V2VMessage(out.kind, vehicle_id, out.recipient, step, s, speed, acceleration, length,
+                                   origin, lane, out.cost_lead, out.cost_follow) for out in decision.outgoing]
+            result.append(AgentStep(vehicle_id, decision, sent))
+        return result
 
-
-def ego_state(vehicle_id: str, origin: int, lane: int, s: float, speed: float, acceleration: float,
-              length: float) -> EgoState:
-    """An EgoState from one row of VehicleStates arrays."""
-    return EgoState(vehicle_id, Origin(origin), int(lane), float(s), float(speed), float(acceleration), float(length))
+    def forget(self, vehicle_id: str) -> None:
+        """Drop a CAV that left the network."""
+        self._decider.forget(vehicle_id)

@@ -52,19 +52,18 @@ class GameTheoryStrategy:
 
     def decide(self, observation: Observation) -> Decision:
         """Run modules 1-6 for one step: the command, the V2V to send and the games played."""
-        cfg, ego, geometry, step = self.config, observation.ego, observation.geometry, observation.step
         if self.tracks is None:
-            self.tracks = TrackMemory(cfg.track_coast_steps, geometry.step_length)
-        detections = self.tracks.update(step, observation.detections)
-        if self._lane is not None and ego.lane != self._lane:
-            self._last_lane_change = step
-        self._lane = ego.lane
-        for message in observation.v2v:
-            self.players.receive(message)
-        self.players.forget_old(step)
+            self.tracks = TrackMemory(self.config.track_coast_steps, observation.geometry.step_length)
+        return self.decide_tracked(observation, self.tracks.update(observation.step, observation.detections))
+
+    def decide_tracked(self, observation: Observation, detections: tuple[Detection, ...]) -> Decision:
+        """:meth:`decide` once the radar returns went through the track memory: ``detections`` are
+        this step's returns followed by the coasted tracks (the batched decide keeps that memory itself)."""
+        cfg, ego, geometry, step = self.config, observation.ego, observation.geometry, observation.step
+        self.observe(step, ego.lane, observation.v2v)
         base = self._lane_acceleration(ego, detections, ego.lane)
         if not plays_merging_games(ego, geometry):
-            return Decision(clamp_acceleration(cfg, base), outgoing=_responses(observation, set()))
+            return free_road_decision(clamp_acceleration(cfg, base), observation.v2v)
 
         # Module 1: the conflict list; CAVs that invited the ego to their game join it
         competitors = [_from_detection(ego, d) for d in find_conflicts(cfg, ego, detections, geometry)]
@@ -80,7 +79,7 @@ class GameTheoryStrategy:
         if competitors and ego.lane == 0 and geometry.mainline_lanes >= 2 \
                 and self._confirmed_safe(step, ego, detections, 1):
             a = min(base, self._lane_acceleration(ego, detections, 1))
-            return Decision(clamp_acceleration(cfg, a), target_lane=1, outgoing=_responses(observation, set()))
+            return Decision(clamp_acceleration(cfg, a), target_lane=1, outgoing=_responses(observation.v2v, set()))
 
         # Modules 3-5: identify each player, form and solve its game
         acceleration = base
@@ -96,7 +95,7 @@ class GameTheoryStrategy:
             if kind != PlayerKind.LEGACY:
                 outgoing.append(OutgoingV2V(V2VKind.INVITATION, competitor.track_id, cost_lead, cost_follow))
                 self.players.record_sent(competitor.track_id, step, ego.s, cost_lead, cost_follow)
-        outgoing.extend(_responses(observation, playing))
+        outgoing.extend(_responses(observation.v2v, playing))
 
         # Module 6: merge when the gap is safe, otherwise do not run past the end of the zone
         # (in the acceleration lane the ego signals its merge until it makes it)
@@ -115,6 +114,15 @@ class GameTheoryStrategy:
             role = Role.FOLLOWER if any(g.role == Role.FOLLOWER for g in games) else Role.LEADER
         return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), tuple(games),
                         signal_lane)
+
+    def observe(self, step: int, lane: int, v2v: tuple[V2VMessage, ...]) -> None:
+        """The bookkeeping of every step, whatever is decided: the ego's lane changes and its V2V memory."""
+        if self._lane is not None and lane != self._lane:
+            self._last_lane_change = step
+        self._lane = lane
+        for message in v2v:
+            self.players.receive(message)
+        self.players.forget_old(step)
 
     def _confirmed_safe(self, step: int, ego: EgoState, detections: tuple[Detection, ...], target: int,
                         committing: bool = False) -> bool:
@@ -228,7 +236,12 @@ def _from_detection(ego: EgoState, d: Detection) -> Competitor:
     return Competitor(d.track_id, d.lane, ego.s + d.distance, max(0.0, ego.speed + d.range_rate), 0.0, d.length)
 
 
-def _responses(observation: Observation, playing: set[str]) -> list[OutgoingV2V]:
+def free_road_decision(acceleration: float, v2v: tuple[V2VMessage, ...]) -> Decision:
+    """The decision away from any merge: follow the lane at ``acceleration`` (clamped) and answer invitations."""
+    return Decision(acceleration, outgoing=tuple(_responses(v2v, set())) if v2v else ())
+
+
+def _responses(v2v: tuple[V2VMessage, ...], playing: set[str]) -> list[OutgoingV2V]:
     """Responses to invitations from CAVs the ego does not play against (nothing to share)."""
-    return [OutgoingV2V(V2VKind.RESPONSE, m.sender, NAN, NAN) for m in observation.v2v
+    return [OutgoingV2V(V2VKind.RESPONSE, m.sender, NAN, NAN) for m in v2v
             if m.kind == V2VKind.INVITATION and m.sender not in playing]

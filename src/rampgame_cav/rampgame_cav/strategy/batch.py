@@ -1,0 +1,280 @@
+"""Deciding every CAV a host holds in one call: numpy over the CAVs, the game code only where games are.
+
+:class:`GameTheoryBatch` gives each CAV exactly the decision its own
+:class:`~rampgame_cav.strategy.pipeline.GameTheoryStrategy` would (tests/test_batch.py
+replays full runs both ways), from its own radar returns and its own delivered V2V only:
+the agents stay decentralised, they are merely computed together. Per step it
+
+1. keeps every CAV's track memory in arrays (the same coasting rule as
+   :class:`~rampgame_cav.strategy.tracking.TrackMemory`),
+2. computes the lane-following acceleration of Eq. 1 for all CAVs at once, and
+3. hands the CAVs that may play a merging game (an unmerged ramp CAV; a mainline right-lane
+   CAV with an unmerged ramp vehicle among its tracks or an invitation in its inbox) to their
+   own ``GameTheoryStrategy.decide_tracked``; every other CAV's decision is that acceleration,
+   exactly what ``decide_tracked`` would return for it.
+
+:class:`PerVehicleBatch` is the same interface over any per-CAV ``MergingStrategy``: the
+reference, and the path of plug-in strategies.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from rampgame_cav.strategy.config import StrategyConfig
+from rampgame_cav.strategy.model import (LANE_RAMP, Decision, Detection, EgoState, Geometry, Observation, Origin,
+                                         V2VKind, V2VMessage)
+from rampgame_cav.strategy.pipeline import GameTheoryStrategy, free_road_decision
+
+if TYPE_CHECKING:
+    from rampgame_cav.strategy.interface import MergingStrategy
+
+NO_MESSAGES: tuple[V2VMessage, ...] = ()
+KEY_BASE = 1 << 31  # (CAV code, track code) -> one int64 key
+
+
+@dataclass(slots=True)
+class CavRows:
+    """The own states of the CAVs to decide, one entry per CAV (parallel arrays)."""
+
+    vehicle_id: Sequence[str]
+    origin: np.ndarray        # Origin values
+    lane: np.ndarray          # logical lane
+    s: np.ndarray             # m, front bumper in the merge frame
+    speed: np.ndarray         # m/s
+    acceleration: np.ndarray  # m/s^2
+    length: np.ndarray        # m
+
+
+@dataclass(slots=True)
+class RadarRows:
+    """Their radar returns: CAV i owns detections ``first[i] .. first[i] + count[i]`` of the flat arrays."""
+
+    first: np.ndarray
+    count: np.ndarray
+    track_id: Sequence[str]
+    lane: np.ndarray
+    distance: np.ndarray      # m, noisy
+    range_rate: np.ndarray    # m/s, noisy
+    length: np.ndarray        # m
+
+
+Inbox = Mapping[str, tuple[V2VMessage, ...]]
+
+
+def ego_of(cavs: CavRows, i: int) -> EgoState:
+    """CAV i's EgoState."""
+    return EgoState(cavs.vehicle_id[i], Origin(int(cavs.origin[i])), int(cavs.lane[i]), float(cavs.s[i]),
+                    float(cavs.speed[i]), float(cavs.acceleration[i]), float(cavs.length[i]))
+
+
+def detections_of(radar: RadarRows, i: int) -> tuple[Detection, ...]:
+    """CAV i's radar returns as Detections."""
+    start = int(radar.first[i])
+    return tuple([Detection(radar.track_id[j], int(radar.lane[j]), float(radar.distance[j]),
+                            float(radar.range_rate[j]), float(radar.length[j]))
+                  for j in range(start, start + int(radar.count[i]))])
+
+
+class PerVehicleBatch:
+    """Any per-CAV strategy behind the batch interface: one ``decide`` per CAV (the reference path)."""
+
+    def __init__(self, factory: Callable[[StrategyConfig], MergingStrategy], config: StrategyConfig,
+                 geometry: Geometry) -> None:
+        self._factory, self._config, self.geometry = factory, config, geometry
+        self.strategies: dict[str, MergingStrategy] = {}
+
+    def decide(self, step: int, cavs: CavRows, radar: RadarRows, inbox: Inbox) -> list[Decision]:
+        """Every CAV's decision at ``step``, in the order of ``cavs``."""
+        decisions = []
+        for i, vehicle_id in enumerate(cavs.vehicle_id):
+            strategy = self.strategies.get(vehicle_id)
+            if strategy is None:
+                strategy = self.strategies[vehicle_id] = self._factory(self._config)
+            observation = Observation(step, ego_of(cavs, i), detections_of(radar, i),
+                                      inbox.get(vehicle_id, NO_MESSAGES), self.geometry)
+            decisions.append(strategy.decide(observation))
+        return decisions
+
+    def forget(self, vehicle_id: str) -> None:
+        """Drop a CAV that left."""
+        self.strategies.pop(vehicle_id, None)
+
+
+class GameTheoryBatch:
+    """The game-theory strategy of many CAVs at once (identical decisions to one strategy per CAV)."""
+
+    def __init__(self, config: StrategyConfig, geometry: Geometry) -> None:
+        self.config, self.geometry = config, geometry
+        self.strategies: dict[str, GameTheoryStrategy] = {}
+        self._codes: dict[str, int] = {}  # vehicle id -> integer code, for array keys
+        self._ids: list[str] = []         # code -> vehicle id
+        # the track memory of every CAV: one row per (CAV, track), as last returned at ``_step``
+        self._owner = np.zeros(0, dtype=np.int64)
+        self._track = np.zeros(0, dtype=np.int64)
+        self._step = np.zeros(0, dtype=np.int64)
+        self._lane = np.zeros(0, dtype=np.int64)
+        self._distance = np.zeros(0)
+        self._range_rate = np.zeros(0)
+        self._length = np.zeros(0)
+
+    def forget(self, vehicle_id: str) -> None:
+        """Drop a CAV that left, with its tracks."""
+        self.strategies.pop(vehicle_id, None)
+        code = self._codes.get(vehicle_id)
+        if code is not None:
+            self._keep_rows(self._owner != code)
+
+    def decide(self, step: int, cavs: CavRows, radar: RadarRows, inbox: Inbox) -> list[Decision]:
+        """Every CAV's decision at ``step``, in the order of ``cavs``."""
+        cfg, geometry = self.config, self.geometry
+        n = len(cavs.vehicle_id)
+        if n == 0:
+            return []
+        owners = self._encode(cavs.vehicle_id)
+        counts = np.asarray(radar.count, dtype=np.int64)
+        rows = _block_rows(np.asarray(radar.first, dtype=np.int64), counts)
+        slot = np.repeat(np.arange(n), counts)
+        track = self._encode([radar.track_id[j] for j in rows.tolist()])
+        lane = np.asarray(radar.lane, dtype=np.int64)[rows]
+        distance = np.asarray(radar.distance, dtype=np.float64)[rows]
+        range_rate = np.asarray(radar.range_rate, dtype=np.float64)[rows]
+        length = np.asarray(radar.length, dtype=np.float64)[rows]
+        coasted = self._coasted(step, owners, owners[slot] * KEY_BASE + track)
+        slot_of_code = np.full(len(self._ids), -1, dtype=np.int64)
+        slot_of_code[owners] = np.arange(n)
+        c_slot, c_track = slot_of_code[self._owner[coasted]], self._track[coasted]
+        c_names = np.array([self._ids[c] for c in c_track.tolist()], dtype=str)
+        # coasted tracks come after the returned ones, in track-id order (as TrackMemory has them)
+        c_order = np.lexsort((c_names, c_slot)) if len(c_slot) else np.zeros(0, dtype=np.int64)
+        c_slot, c_track, c_names = c_slot[c_order], c_track[c_order], c_names[c_order]
+        c_lane = self._lane[coasted][c_order]
+        c_range_rate, c_length = self._range_rate[coasted][c_order], self._length[coasted][c_order]
+        c_age = step - self._step[coasted][c_order]
+        c_distance = self._distance[coasted][c_order] + c_range_rate * c_age * geometry.step_length
+        self._remember(step, owners, owners[slot], track, lane, distance, range_rate, length, coasted)
+
+        ego_lane = np.asarray(cavs.lane, dtype=np.int64)
+        ego_s = np.asarray(cavs.s, dtype=np.float64)
+        all_slot, all_lane = np.concatenate((slot, c_slot)), np.concatenate((lane, c_lane))
+        all_distance = np.concatenate((distance, c_distance))
+        acceleration = _lane_following(cfg, ego_s, np.asarray(cavs.speed, dtype=np.float64), ego_lane, all_slot,
+                                       all_lane, all_distance, np.concatenate((range_rate, c_range_rate)),
+                                       np.concatenate((length, c_length)))
+        clamped = np.minimum(cfg.accel_max, np.maximum(cfg.accel_min, acceleration)).tolist()
+        # where games may be played: an unmerged ramp CAV; a mainline right-lane CAV only with an unmerged ramp
+        # vehicle among its tracks (else find_conflicts is empty) or an invitation (checked below)
+        zone = geometry.merge_zone_length
+        in_zone = ego_s < zone
+        ramp_track = (all_lane == LANE_RAMP) & (ego_s[all_slot] + all_distance < zone)
+        ramp_in_view = np.bincount(all_slot[ramp_track], minlength=n) > 0
+        unmerged = ((ego_lane == LANE_RAMP) & in_zone).tolist()
+        mainline_right = ((ego_lane == 0) & in_zone).tolist()
+        ramp_in_view = ramp_in_view.tolist()
+        coasted_from = np.searchsorted(c_slot, np.arange(n + 1)).tolist()
+
+        decisions = []
+        for i, vehicle_id in enumerate(cavs.vehicle_id):
+            strategy = self.strategies.get(vehicle_id)
+            if strategy is None:
+                strategy = self.strategies[vehicle_id] = GameTheoryStrategy(cfg)
+            v2v = inbox.get(vehicle_id, NO_MESSAGES)
+            playing = unmerged[i] or (mainline_right[i] and (ramp_in_view[i] or _invited(v2v)))
+            if not playing:  # no competitor possible: decide_tracked would follow the lane (free-road decision)
+                strategy.observe(step, int(ego_lane[i]), v2v)
+                decisions.append(free_road_decision(clamped[i], v2v))
+                continue
+            returned = detections_of(radar, i)
+            tracked = returned + tuple(Detection(str(c_names[j]), int(c_lane[j]), float(c_distance[j]),
+                                                 float(c_range_rate[j]), float(c_length[j]))
+                                       for j in range(coasted_from[i], coasted_from[i + 1]))
+            decisions.append(strategy.decide_tracked(Observation(step, ego_of(cavs, i), returned, v2v, geometry),
+                                                     tracked))
+        return decisions
+
+    # -- track memory -----------------------------------------------------------------
+    def _encode(self, vehicle_ids: Sequence[str]) -> np.ndarray:
+        codes, ids = self._codes, self._ids
+        out = []
+        for vehicle_id in vehicle_ids:
+            code = codes.get(vehicle_id)
+            if code is None:
+                code = codes[vehicle_id] = len(ids)
+                ids.append(vehicle_id)
+            out.append(code)
+        return np.array(out, dtype=np.int64)
+
+    def _coasted(self, step: int, deciding: np.ndarray, returned_keys: np.ndarray) -> np.ndarray:
+        """Rows to coast this step: tracks of the deciding CAVs not returned now and seen within the coast
+        window (older ones are dropped, as TrackMemory drops them)."""
+        if self.config.track_coast_steps == 0 or not len(self._owner):
+            return np.zeros(len(self._owner), dtype=bool)
+        returned_keys = np.sort(returned_keys)
+        keys = self._owner * KEY_BASE + self._track
+        at = np.minimum(np.searchsorted(returned_keys, keys), max(len(returned_keys) - 1, 0))
+        returned = returned_keys[at] == keys if len(returned_keys) else np.zeros(len(keys), dtype=bool)
+        return self._deciding(deciding) & ~returned & (step - self._step <= self.config.track_coast_steps)
+
+    def _deciding(self, deciding: np.ndarray) -> np.ndarray:
+        """Which memory rows belong to the CAVs ``deciding`` (codes)."""
+        member = np.zeros(len(self._ids), dtype=bool)
+        member[deciding] = True
+        return member[self._owner]
+
+    def _remember(self, step: int, deciding: np.ndarray, owner: np.ndarray, track: np.ndarray, lane: np.ndarray,
+                  distance: np.ndarray, range_rate: np.ndarray, length: np.ndarray, coasted: np.ndarray) -> None:
+        """The memory after this step: the coasted rows as they were, the rows of CAVs that did not decide now,
+        and this step's returns."""
+        self._keep_rows(coasted | ~self._deciding(deciding))
+        self._owner = np.concatenate((self._owner, owner))
+        self._track = np.concatenate((self._track, track))
+        self._step = np.concatenate((self._step, np.full(len(owner), step, dtype=np.int64)))
+        self._lane = np.concatenate((self._lane, lane))
+        self._distance = np.concatenate((self._distance, distance))
+        self._range_rate = np.concatenate((self._range_rate, range_rate))
+        self._length = np.concatenate((self._length, length))
+
+    def _keep_rows(self, keep: np.ndarray) -> None:
+        for name in ("_owner", "_track", "_step", "_lane", "_distance", "_range_rate", "_length"):
+            setattr(self, name, getattr(self, name)[keep])
+
+
+def _invited(v2v: tuple[V2VMessage, ...]) -> bool:
+    return any(m.kind == V2VKind.INVITATION for m in v2v)
+
+
+def _block_rows(first: np.ndarray, count: np.ndarray) -> np.ndarray:
+    """The flat indices of blocks ``[first[i], first[i] + count[i])``, block after block."""
+    total = int(count.sum())
+    if total == 0:
+        return np.zeros(0, dtype=np.int64)
+    starts = np.repeat(first - np.concatenate(([0], np.cumsum(count)[:-1])), count)
+    return starts + np.arange(total)
+
+
+def _lane_following(cfg: StrategyConfig, ego_s: np.ndarray, ego_speed: np.ndarray, ego_lane: np.ndarray,
+                    slot: np.ndarray, lane: np.ndarray, distance: np.ndarray, range_rate: np.ndarray,
+                    length: np.ndarray) -> np.ndarray:
+    """Each CAV's speed tracking, limited by Eq. 1 behind its nearest tracked leader in its own lane
+    (``GameTheoryStrategy._lane_acceleration``, same operations in the same order)."""
+    a = cfg.speed_gain * (cfg.desired_speed - ego_speed)
+    ahead = np.flatnonzero((lane == ego_lane[slot]) & (distance >= 0))
+    if not len(ahead):
+        return a
+    # the nearest per CAV; on a tie the first in track order, as lanes.neighbours takes it
+    order = ahead[np.lexsort((ahead, distance[ahead], slot[ahead]))]
+    ordered_slot = slot[order]
+    first = np.flatnonzero(np.concatenate(([True], ordered_slot[1:] != ordered_slot[:-1])))
+    leaders_slot, leader = ordered_slot[first], order[first]
+    s, v = ego_s[leaders_slot], ego_speed[leaders_slot]
+    target_s = s + distance[leader]
+    target_speed = np.maximum(0.0, v + range_rate[leader])
+    desired_gap = np.maximum(cfg.min_gap, v * (cfg.time_gap + 0.0))
+    spacing_error = s - target_s + length[leader] + desired_gap
+    following = -cfg.consensus_k * (spacing_error + cfg.consensus_gamma * (v - target_speed))
+    a[leaders_slot] = np.minimum(a[leaders_slot], following)
+    return a

@@ -1,0 +1,77 @@
+"""The batched decide against one GameTheoryStrategy per CAV: the same decisions, bit for bit."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_cav.strategy import GameTheoryStrategy, Geometry, Origin, StrategyConfig
+from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, PerVehicleBatch, RadarRows
+from sumo_bridge.core import BridgeCore
+from sumo_bridge.metrics import MetricsCollector
+from sumo_bridge.moves import MovesModel
+from sumo_bridge.scenario import ScenarioConfig
+
+CFG = StrategyConfig()  # k = 0.5, gamma = 2.5, t_g = 1 s, min gap 5 m, speed gain 0.5, v_d = 20, coast 25 steps
+GEOMETRY = Geometry()   # zone 89 m, 2 lanes, 0.02 s
+
+
+def _one_cav(lane: int, s: float, speed: float) -> CavRows:
+    return CavRows(["cav"], np.array([Origin.MAINLINE]), np.array([lane]), np.array([s]), np.array([speed]),
+                   np.array([0.0]), np.array([5.0]))
+
+
+def _returns(*detections: tuple[str, int, float, float]) -> RadarRows:
+    """One CAV's radar returns: (track id, lane, distance, range rate), 5 m long each."""
+    return RadarRows(np.array([0]), np.array([len(detections)]), [d[0] for d in detections],
+                     np.array([d[1] for d in detections]), np.array([d[2] for d in detections]),
+                     np.array([d[3] for d in detections]), np.full(len(detections), 5.0))
+
+
+def test_a_missed_leader_is_coasted_then_dropped_as_by_the_track_memory():
+    # a CAV in lane 1 at s = 0, 15 m/s; leader "x" returned only at step 0: 24 m ahead, range rate -2 (13 m/s)
+    batch, reference = GameTheoryBatch(CFG, GEOMETRY), PerVehicleBatch(GameTheoryStrategy, CFG, GEOMETRY)
+    cav = _one_cav(1, 0.0, 15.0)
+    decided = {}
+    for step in range(28):
+        radar = _returns(("x", 1, 24.0, -2.0)) if step == 0 else _returns()
+        decided[step] = batch.decide(step, cav, radar, {})[0], reference.decide(step, cav, radar, {})[0]
+    assert all(ours == theirs for ours, theirs in decided.values())
+    # coasted k steps: distance 24 - 2 * k * 0.02, at 13 m/s; gap wanted max(5, 15 * 1) = 15;
+    # Eq. 1: a = -0.5 * ((0 - (24 - 0.04 k) + 5 + 15) + 2.5 * (15 - 13)) = -0.5 - 0.02 k, below speed tracking 2.5
+    assert decided[10][0].acceleration == pytest.approx(-0.7)
+    assert decided[25][0].acceleration == pytest.approx(-1.0)
+    # at age 26 > 25 the track is dropped: speed tracking alone, 0.5 * (20 - 15) = 2.5
+    assert decided[26][0].acceleration == pytest.approx(2.5)
+    assert len(batch._owner) == 0
+
+
+@pytest.mark.parametrize("penetration", [0.3, 1.0])
+def test_a_congested_run_decides_the_same_batched_and_per_cav(penetration, tmp_path):
+    scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=60.0, penetration=penetration,
+                                        seed=2)
+    runs = {}
+    for batched in (True, False):
+        core = BridgeCore(scenario, tmp_path / str(batched))
+        agents = DirectAgents(core, batched=batched)
+        commands = []
+        step = agents.step
+
+        def recording(data, step=step, commands=commands):
+            out, declared = step(data)
+            commands.append((data.step, [(c.vehicle_id, c.acceleration, c.target_lane, c.role, c.signal_lane)
+                                         for c in out], declared))
+            return out, declared
+
+        agents.step = recording
+        collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
+        run_direct(core, agents, collector.observe_data)
+        core.close()
+        runs[batched] = (commands, collector.result(MovesModel.load()), vars(core.counters))
+    (batched_commands, batched_metrics, batched_counters), (per_cav, metrics, counters) = runs[True], runs[False]
+    assert sum(len(c[1]) for c in per_cav) > 20000  # CAV-steps compared
+    assert sum(1 for c in per_cav for x in c[1] if x[3] != 0) > 100  # some of them in games
+    first_difference = next((a[0] for a, b in zip(batched_commands, per_cav) if a != b), None)
+    assert first_difference is None
+    assert batched_metrics == metrics and batched_counters == counters
