@@ -203,8 +203,11 @@ class BridgeCore:
                 self._apply(command)
         if self._driver_input is not None and self.human_vehicle in self._samples:
             self._drive_human()
-        positions = {vid: (float(self.current.x[i]), float(self.current.y[i])) for vid, i in self._index.items()}
-        self.channel.submit(self.current.step, list(declared_v2v), positions, set(self.current.active_cavs))
+        if declared_v2v:  # the map positions of the vehicles that sent or are sent V2V (for the radio range)
+            samples = self._samples
+            involved = {v for sender, recipient, _ in declared_v2v for v in (sender, recipient) if v in samples}
+            positions = {v: (samples[v].x, samples[v].y) for v in involved}
+            self.channel.submit(self.current.step, list(declared_v2v), positions, set(self.current.active_cavs))
         self._step_sumo()
         return outcome
 
@@ -381,18 +384,16 @@ class BridgeCore:
         samples = self._samples
         ids = tuple(samples)
         n = len(ids)
-        frame = self.frame
-        origin = np.fromiter((self._origin.get(v, 0) for v in ids), dtype=np.uint8, count=n)
-        lane = np.fromiter((frame.logical_lane(p.edge, p.lane_index) for p in samples.values()), np.int8, n)
-        s = np.fromiter((frame.s(p.edge, p.lane_position) for p in samples.values()), np.float64, n)
-        speed = np.fromiter((p.speed for p in samples.values()), np.float64, n)
-        accel = np.fromiter((p.acceleration for p in samples.values()), np.float64, n)
-        length = np.fromiter((p.length for p in samples.values()), np.float64, n)
-        x = np.fromiter((p.x for p in samples.values()), np.float64, n)
-        y = np.fromiter((p.y for p in samples.values()), np.float64, n)
-        heading = np.fromiter((math.radians(90.0 - p.angle) for p in samples.values()), np.float64, n)
-        is_cav = np.fromiter((v in self._cav_ids for v in ids), bool, n)
-        controlled = np.fromiter((v in self._controlled for v in ids), bool, n)
+        frame, cav_ids, controlled_ids = self.frame, self._cav_ids, self._controlled
+        # one pass over the samples into one float table, then a column per field
+        table = np.array([(self._origin.get(v, 0), frame.logical_lane(p.edge, p.lane_index),
+                           frame.s(p.edge, p.lane_position), p.speed, p.acceleration, p.length, p.x, p.y,
+                           math.radians(90.0 - p.angle), v in cav_ids, v in controlled_ids)
+                          for v, p in samples.items()], dtype=np.float64).reshape(n, 11)
+        origin, lane = table[:, 0].astype(np.uint8), table[:, 1].astype(np.int8)
+        s, speed, accel, length = table[:, 2].copy(), table[:, 3].copy(), table[:, 4].copy(), table[:, 5].copy()
+        x, y, heading = table[:, 6].copy(), table[:, 7].copy(), table[:, 8].copy()
+        is_cav, controlled = table[:, 9] != 0, table[:, 10] != 0
         active = tuple(v for v in ids if v in cavs_present)
         cav_index = np.flatnonzero(is_cav)
         radar = self.radar.scan(s, lane, speed, cav_index)
