@@ -44,7 +44,7 @@ def test_a_missed_leader_is_coasted_then_dropped_as_by_the_track_memory():
     assert decided[25][0].acceleration == pytest.approx(-1.0)
     # at age 26 > 25 the track is dropped: speed tracking alone, 0.5 * (20 - 15) = 2.5
     assert decided[26][0].acceleration == pytest.approx(2.5)
-    assert len(batch._owner) == 0
+    assert len(batch.memory) == 0
 
 
 @pytest.mark.parametrize("penetration", [0.3, 1.0])

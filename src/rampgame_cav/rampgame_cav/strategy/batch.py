@@ -35,6 +35,7 @@ if TYPE_CHECKING:
 
 NO_MESSAGES: tuple[V2VMessage, ...] = ()
 KEY_BASE = 1 << 31  # (CAV code, track code) -> one int64 key
+MEMORY_COLUMNS = OWNER, TRACK, STEP, LANE, DISTANCE, RANGE_RATE, LENGTH = range(7)
 
 
 @dataclass(slots=True)
@@ -113,21 +114,15 @@ class GameTheoryBatch:
         self.strategies: dict[str, GameTheoryStrategy] = {}
         self._codes: dict[str, int] = {}  # vehicle id -> integer code, for array keys
         self._ids: list[str] = []         # code -> vehicle id
-        # the track memory of every CAV: one row per (CAV, track), as last returned at ``_step``
-        self._owner = np.zeros(0, dtype=np.int64)
-        self._track = np.zeros(0, dtype=np.int64)
-        self._step = np.zeros(0, dtype=np.int64)
-        self._lane = np.zeros(0, dtype=np.int64)
-        self._distance = np.zeros(0)
-        self._range_rate = np.zeros(0)
-        self._length = np.zeros(0)
+        # the track memory of every CAV: one row per (CAV, track) as last returned (columns: MEMORY_COLUMNS)
+        self.memory = np.zeros((0, len(MEMORY_COLUMNS)))
 
     def forget(self, vehicle_id: str) -> None:
         """Drop a CAV that left, with its tracks."""
         self.strategies.pop(vehicle_id, None)
         code = self._codes.get(vehicle_id)
         if code is not None:
-            self._keep_rows(self._owner != code)
+            self.memory = self.memory[self.memory[:, OWNER] != code]
 
     def decide(self, step: int, cavs: CavRows, radar: RadarRows, inbox: Inbox) -> list[Decision]:
         """Every CAV's decision at ``step``, in the order of ``cavs``."""
@@ -139,42 +134,40 @@ class GameTheoryBatch:
         counts = np.asarray(radar.count, dtype=np.int64)
         rows = _block_rows(np.asarray(radar.first, dtype=np.int64), counts)
         slot = np.repeat(np.arange(n), counts)
-        track = self._encode([radar.track_id[j] for j in rows.tolist()])
-        lane = np.asarray(radar.lane, dtype=np.int64)[rows]
-        distance = np.asarray(radar.distance, dtype=np.float64)[rows]
-        range_rate = np.asarray(radar.range_rate, dtype=np.float64)[rows]
-        length = np.asarray(radar.length, dtype=np.float64)[rows]
-        coasted = self._coasted(step, owners, owners[slot] * KEY_BASE + track)
+        returned = np.column_stack((
+            owners[slot], self._encode([radar.track_id[j] for j in rows.tolist()]), np.full(len(rows), step),
+            np.asarray(radar.lane)[rows], np.asarray(radar.distance, dtype=np.float64)[rows],
+            np.asarray(radar.range_rate, dtype=np.float64)[rows], np.asarray(radar.length, dtype=np.float64)[rows]))
+        coasted, keep = self._coast_and_keep(step, owners, returned)
+        c = self.memory[coasted]
         slot_of_code = np.full(len(self._ids), -1, dtype=np.int64)
         slot_of_code[owners] = np.arange(n)
-        c_slot, c_track = slot_of_code[self._owner[coasted]], self._track[coasted]
-        c_names = np.array([self._ids[c] for c in c_track.tolist()], dtype=str)
+        c_slot = slot_of_code[c[:, OWNER].astype(np.int64)]
+        c_names = np.array([self._ids[code] for code in c[:, TRACK].astype(np.int64).tolist()], dtype=str)
         # coasted tracks come after the returned ones, in track-id order (as TrackMemory has them)
-        c_order = np.lexsort((c_names, c_slot)) if len(c_slot) else np.zeros(0, dtype=np.int64)
-        c_slot, c_track, c_names = c_slot[c_order], c_track[c_order], c_names[c_order]
-        c_lane = self._lane[coasted][c_order]
-        c_range_rate, c_length = self._range_rate[coasted][c_order], self._length[coasted][c_order]
-        c_age = step - self._step[coasted][c_order]
-        c_distance = self._distance[coasted][c_order] + c_range_rate * c_age * geometry.step_length
-        self._remember(step, owners, owners[slot], track, lane, distance, range_rate, length, coasted)
+        c_order = np.lexsort((c_names, c_slot))
+        c, c_slot, c_names = c[c_order], c_slot[c_order], c_names[c_order]
+        c_distance = c[:, DISTANCE] + c[:, RANGE_RATE] * (step - c[:, STEP].astype(np.int64)) * geometry.step_length
+        self.memory = np.concatenate((self.memory[keep], returned))
 
         ego_lane = np.asarray(cavs.lane, dtype=np.int64)
         ego_s = np.asarray(cavs.s, dtype=np.float64)
-        all_slot, all_lane = np.concatenate((slot, c_slot)), np.concatenate((lane, c_lane))
-        all_distance = np.concatenate((distance, c_distance))
+        all_slot = np.concatenate((slot, c_slot))
+        all_lane = np.concatenate((returned[:, LANE], c[:, LANE]))
+        all_distance = np.concatenate((returned[:, DISTANCE], c_distance))
         acceleration = _lane_following(cfg, ego_s, np.asarray(cavs.speed, dtype=np.float64), ego_lane, all_slot,
-                                       all_lane, all_distance, np.concatenate((range_rate, c_range_rate)),
-                                       np.concatenate((length, c_length)))
+                                       all_lane, all_distance, np.concatenate((returned[:, RANGE_RATE],
+                                                                               c[:, RANGE_RATE])),
+                                       np.concatenate((returned[:, LENGTH], c[:, LENGTH])))
         clamped = np.minimum(cfg.accel_max, np.maximum(cfg.accel_min, acceleration)).tolist()
         # where games may be played: an unmerged ramp CAV; a mainline right-lane CAV only with an unmerged ramp
         # vehicle among its tracks (else find_conflicts is empty) or an invitation (checked below)
         zone = geometry.merge_zone_length
         in_zone = ego_s < zone
         ramp_track = (all_lane == LANE_RAMP) & (ego_s[all_slot] + all_distance < zone)
-        ramp_in_view = np.bincount(all_slot[ramp_track], minlength=n) > 0
+        ramp_in_view = (np.bincount(all_slot[ramp_track], minlength=n) > 0).tolist()
         unmerged = ((ego_lane == LANE_RAMP) & in_zone).tolist()
         mainline_right = ((ego_lane == 0) & in_zone).tolist()
-        ramp_in_view = ramp_in_view.tolist()
         coasted_from = np.searchsorted(c_slot, np.arange(n + 1)).tolist()
 
         decisions = []
@@ -188,15 +181,14 @@ class GameTheoryBatch:
                 strategy.observe(step, int(ego_lane[i]), v2v)
                 decisions.append(free_road_decision(clamped[i], v2v))
                 continue
-            returned = detections_of(radar, i)
-            tracked = returned + tuple(Detection(str(c_names[j]), int(c_lane[j]), float(c_distance[j]),
-                                                 float(c_range_rate[j]), float(c_length[j]))
-                                       for j in range(coasted_from[i], coasted_from[i + 1]))
-            decisions.append(strategy.decide_tracked(Observation(step, ego_of(cavs, i), returned, v2v, geometry),
+            own = detections_of(radar, i)
+            tracked = own + tuple(Detection(str(c_names[j]), int(c[j, LANE]), float(c_distance[j]),
+                                            float(c[j, RANGE_RATE]), float(c[j, LENGTH]))
+                                  for j in range(coasted_from[i], coasted_from[i + 1]))
+            decisions.append(strategy.decide_tracked(Observation(step, ego_of(cavs, i), own, v2v, geometry),
                                                      tracked))
         return decisions
 
-    # -- track memory -----------------------------------------------------------------
     def _encode(self, vehicle_ids: Sequence[str]) -> np.ndarray:
         codes, ids = self._codes, self._ids
         out = []
@@ -208,39 +200,22 @@ class GameTheoryBatch:
             out.append(code)
         return np.array(out, dtype=np.int64)
 
-    def _coasted(self, step: int, deciding: np.ndarray, returned_keys: np.ndarray) -> np.ndarray:
-        """Rows to coast this step: tracks of the deciding CAVs not returned now and seen within the coast
-        window (older ones are dropped, as TrackMemory drops them)."""
-        if self.config.track_coast_steps == 0 or not len(self._owner):
-            return np.zeros(len(self._owner), dtype=bool)
-        returned_keys = np.sort(returned_keys)
-        keys = self._owner * KEY_BASE + self._track
-        at = np.minimum(np.searchsorted(returned_keys, keys), max(len(returned_keys) - 1, 0))
-        returned = returned_keys[at] == keys if len(returned_keys) else np.zeros(len(keys), dtype=bool)
-        return self._deciding(deciding) & ~returned & (step - self._step <= self.config.track_coast_steps)
-
-    def _deciding(self, deciding: np.ndarray) -> np.ndarray:
-        """Which memory rows belong to the CAVs ``deciding`` (codes)."""
+    def _coast_and_keep(self, step: int, deciding: np.ndarray, returned: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Memory rows to coast this step (tracks of the deciding CAVs not returned now, seen within the coast
+        window), and the rows to keep: those, and the rows of CAVs that do not decide now. The others (returned
+        again, or too old) go, as TrackMemory replaces or drops them."""
+        memory = self.memory
         member = np.zeros(len(self._ids), dtype=bool)
         member[deciding] = True
-        return member[self._owner]
-
-    def _remember(self, step: int, deciding: np.ndarray, owner: np.ndarray, track: np.ndarray, lane: np.ndarray,
-                  distance: np.ndarray, range_rate: np.ndarray, length: np.ndarray, coasted: np.ndarray) -> None:
-        """The memory after this step: the coasted rows as they were, the rows of CAVs that did not decide now,
-        and this step's returns."""
-        self._keep_rows(coasted | ~self._deciding(deciding))
-        self._owner = np.concatenate((self._owner, owner))
-        self._track = np.concatenate((self._track, track))
-        self._step = np.concatenate((self._step, np.full(len(owner), step, dtype=np.int64)))
-        self._lane = np.concatenate((self._lane, lane))
-        self._distance = np.concatenate((self._distance, distance))
-        self._range_rate = np.concatenate((self._range_rate, range_rate))
-        self._length = np.concatenate((self._length, length))
-
-    def _keep_rows(self, keep: np.ndarray) -> None:
-        for name in ("_owner", "_track", "_step", "_lane", "_distance", "_range_rate", "_length"):
-            setattr(self, name, getattr(self, name)[keep])
+        mine = member[memory[:, OWNER].astype(np.int64)]
+        if self.config.track_coast_steps == 0 or not len(memory):
+            return np.zeros(len(memory), dtype=bool), ~mine
+        keys = memory[:, OWNER].astype(np.int64) * KEY_BASE + memory[:, TRACK].astype(np.int64)
+        now = np.sort(returned[:, OWNER].astype(np.int64) * KEY_BASE + returned[:, TRACK].astype(np.int64))
+        again = now[np.minimum(np.searchsorted(now, keys), len(now) - 1)] == keys if len(now) \
+            else np.zeros(len(keys), dtype=bool)
+        coasted = mine & ~again & (step - memory[:, STEP] <= self.config.track_coast_steps)
+        return coasted, coasted | ~mine
 
 
 def _invited(v2v: tuple[V2VMessage, ...]) -> bool:
