@@ -41,7 +41,8 @@ def main() -> None:
     direct_wall = results["direct"][1]
     print(f"{'mode':>9} {'sim s':>8} {'wall s':>8} {'steps/s':>9} {'x real time':>12} {'wall / direct':>14}")
     for name, (sim, wall, steps) in results.items():
-        print(f"{name:>9} {sim:>8.1f} {wall:>8.1f} {steps / wall:>9.0f} {sim / wall:>12.1f} {wall / direct_wall:>14.2f}")
+        print(f"{name:>9} {sim:>8.1f} {wall:>8.1f} {steps / wall:>9.0f} {sim / wall:>12.1f} "
+              f"{wall / direct_wall:>14.2f}")
 
 
 if __name__ == "__main__":

@@ -79,7 +79,8 @@ def main() -> None:
     for (share, sigma, coop, assertive, _, _), speeds, error in results:
         cells = " | ".join(f"{speeds[f][0]:5.2f}/{speeds[f][1]:5.2f}" for f in PAPER_BASELINE)
         print(f"{share:.2f} {sigma} {coop} {assertive} | {cells} | {error:.2f}")
-    print("paper                              | " + " | ".join(f"{r:5.2f}/{m:5.2f}" for r, m in PAPER_BASELINE.values()))
+    paper = " | ".join(f"{r:5.2f}/{m:5.2f}" for r, m in PAPER_BASELINE.values())
+    print("paper                              | " + paper)
 
 
 if __name__ == "__main__":

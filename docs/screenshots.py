@@ -20,11 +20,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from rampgame_bringup.bag import read_messages
-from rampgame_bringup.direct import DirectAgents, run_direct
-from sumo_bridge.core import BridgeCore, StepData
-from sumo_bridge.protocol import TOPIC_MARKERS
-from sumo_bridge.scenario import ScenarioConfig
+from rampgame_bringup.bag import read_messages  # noqa: E402
+from rampgame_bringup.direct import DirectAgents, run_direct  # noqa: E402
+from rampgame_wire.protocol import TOPIC_MARKERS  # noqa: E402
+from sumo_bridge.core import BridgeCore, StepData  # noqa: E402
+from sumo_bridge.scenario import ScenarioConfig  # noqa: E402
 
 OUT = Path(__file__).resolve().parent / "img"
 SHOTS = {700: "sumo_gui_merge_14s.png", 1000: "sumo_gui_merge_20s.png"}  # step -> file

@@ -14,7 +14,7 @@ from rclpy.parameter import Parameter
 
 from ros_helpers import spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
-from sumo_bridge.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_RUN_STATUS, TOPIC_STEP
+from rampgame_wire.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_RUN_STATUS, TOPIC_STEP
 
 
 ACTIVE = "<an active CAV>"  # placeholder in a bad batch: replaced by the first active CAV of the step
@@ -122,6 +122,7 @@ def test_silent_cavs_become_orphans_and_return_when_their_host_answers(graph):
     # the run could not reach step 200 within the 60 s bound
     bridge, client, executor = graph(**{"scenario.bridge.command_timeout": 3.0})
     client.silent_steps = range(60, 100)
+
     def received(step: int) -> bool:  # 5 steps on, the status sent by ``step`` has long been delivered
         return step in client.cav_states and client.steps[-1].step >= step + 5
 

@@ -27,9 +27,8 @@ from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import installed_executable as executable, spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
 from sumo_bridge.config_tree import flatten
-from sumo_bridge.protocol import STEP_QOS, TOPIC_RUN_STATUS, TOPIC_STEP
+from rampgame_wire.protocol import STEP_QOS, TOPIC_RUN_STATUS, TOPIC_STEP
 from sumo_bridge.scenario import ScenarioConfig
-
 
 
 class Watcher(Node):

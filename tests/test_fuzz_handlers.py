@@ -15,8 +15,9 @@ from rampgame_msgs.msg import CavCommands, GameInvitations, GameResponses
 
 from rampgame_cav.fleet_node import StepBuffer
 from rampgame_cav.strategy import V2VKind
-from sumo_bridge.bridge_node import commands_from
-from sumo_bridge.core import BridgeCore, Command
+from rampgame_wire.conversions import commands_from
+from rampgame_wire.records import Command
+from sumo_bridge.core import BridgeCore
 from sumo_bridge.scenario import ScenarioConfig
 
 FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -30,7 +31,7 @@ vehicle_ids = st.sampled_from(["main.1", "ramp.1", "main.2", "nobody", "", "main
        senders=st.lists(vehicle_ids, max_size=4), recipients=st.lists(vehicle_ids, max_size=4),
        kinds=st.lists(st.integers(0, 255), max_size=4), step=st.integers(0, 2 ** 64 - 1))
 def test_any_command_batch_parses_to_its_complete_entries(ids, accelerations, lanes, roles, senders, recipients,
-                                                         kinds, step):
+                                                          kinds, step):
     msg = CavCommands(step=step, host="/h", vehicle_id=ids, acceleration=accelerations, target_lane=lanes,
                       role=roles, v2v_sender=senders, v2v_recipient=recipients, v2v_kind=kinds)
     commands, declared = commands_from(msg)

@@ -22,7 +22,7 @@ from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
 from sumo_bridge.core import BridgeCore
-from sumo_bridge.protocol import STEP_QOS, TOPIC_DECISIONS
+from rampgame_wire.protocol import STEP_QOS, TOPIC_DECISIONS
 from sumo_bridge.scenario import ScenarioConfig
 
 
@@ -135,7 +135,8 @@ def test_the_graph_with_two_fleets_and_a_bag_matches_direct_mode(graph, tmp_path
     assert ros.returncode == 0, ros.stderr + (tmp_path / "ros" / "graph.log").read_text()
     direct = _cli("run", *common, "--mode", "direct", "--out", str(tmp_path / "direct"))
     assert direct.returncode == 0, direct.stderr
-    ros_metrics, direct_metrics = _metrics(tmp_path / "ros" / "metrics.json"), _metrics(tmp_path / "direct" / "metrics.json")
+    ros_metrics = _metrics(tmp_path / "ros" / "metrics.json")
+    direct_metrics = _metrics(tmp_path / "direct" / "metrics.json")
     differing = {k: (ros_metrics[k], direct_metrics[k]) for k in ros_metrics if ros_metrics[k] != direct_metrics[k]}
     assert not differing
     # the bag alone gives the bridge's metrics: it holds every step

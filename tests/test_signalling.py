@@ -3,8 +3,9 @@
 from __future__ import annotations
 
 from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_wire.enums import Origin
 from sumo_bridge.core import BridgeCore, RunCounters
-from sumo_bridge.demand import CAV_TYPE, ORIGIN_RAMP, Departure, DemandSpec, VehicleParameters, routes_xml
+from sumo_bridge.demand import CAV_TYPE, Departure, DemandSpec, VehicleParameters, routes_xml
 from sumo_bridge.network import NetworkGeometry, build_network
 from sumo_bridge.scenario import NetworkSource, ScenarioConfig
 from sumo_bridge.simulation import SumoOptions, SumoSimulation
@@ -43,7 +44,7 @@ def _merge_run(tmp_path, how: str, replay: list[float] | None = None) -> tuple[l
     first, the humans' speeds, and that vehicle's speed and (edge, lane)."""
     net = build_network(NetworkGeometry(), tmp_path)
     departures = sorted([Departure(f"main.{k}", 0.8 * k, 0, 0, 14.0, "driver3", False) for k in range(12)]
-                        + [Departure("ramp.0", 3.0, ORIGIN_RAMP, 0, 14.0, CAV_TYPE, True)], key=lambda d: d.time)
+                        + [Departure("ramp.0", 3.0, Origin.RAMP, 0, 14.0, CAV_TYPE, True)], key=lambda d: d.time)
     route_file = tmp_path / f"{how}.rou.xml"
     route_file.write_text(routes_xml(DemandSpec(), VehicleParameters(), departures, 20.0, NetworkSource().routes()))
     humans: list[dict[str, float]] = []

@@ -15,11 +15,12 @@ from rclpy.parameter import Parameter
 from rampgame_bringup.bag import read_messages
 from rampgame_bringup.recorder_node import RecorderNode
 from rampgame_cav.fleet_node import CavFleetNode
+from rampgame_wire.enums import Origin
 from ros_helpers import installed_executable, spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
 from sumo_bridge.config_tree import flatten
-from sumo_bridge.demand import ORIGIN_MAINLINE, departures
-from sumo_bridge.protocol import STEP_QOS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES
+from sumo_bridge.demand import departures
+from rampgame_wire.protocol import STEP_QOS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES
 from sumo_bridge.scenario import ScenarioConfig
 
 pytestmark = pytest.mark.skipif(shutil.which("tmux") is None, reason="tmux is not installed")
@@ -32,7 +33,7 @@ def _tmux(*args: str) -> subprocess.CompletedProcess:
 def test_keys_drive_the_human_vehicle_in_the_recorded_states(ros_context, tmp_path):
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=2400.0, duration=40.0, penetration=0.5, seed=4)
     human = next(d for d in departures(scenario.demand, 2)
-                 if d.origin == ORIGIN_MAINLINE and not d.is_cav and d.time > 1.0 and d.depart_lane == 0)
+                 if d.origin == Origin.MAINLINE and not d.is_cav and d.time > 1.0 and d.depart_lane == 0)
     scenario = scenario.replace("bridge", realtime=True, end_time=human.time + 14.0, human_vehicle=human.vehicle_id)
     values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
     values.update({"output_dir": str(tmp_path / "bridge"), "startup_timeout": 10.0, "observers": 1})
@@ -94,7 +95,7 @@ def test_a_lane_change_survives_a_newer_input_within_one_step(tmp_path):
     from sumo_bridge.core import BridgeCore, DriverInput
 
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=1400.0, duration=30.0, penetration=0.0, seed=4)
-    human = next(d for d in departures(scenario.demand, 2) if d.origin == ORIGIN_MAINLINE and d.depart_lane == 0)
+    human = next(d for d in departures(scenario.demand, 2) if d.origin == Origin.MAINLINE and d.depart_lane == 0)
     core = BridgeCore(scenario.replace("bridge", human_vehicle=human.vehicle_id), tmp_path)
     try:
         while human.vehicle_id not in core.current.ids:

@@ -1,43 +1,35 @@
-"""Every Python copy of a wire constant equals the .msg constant it stands for.
+"""Nothing outside rampgame_wire copies a wire constant, and sumo-gui and the markers share one palette.
 
-The messages define the contract (rampgame_msgs); the strategy library (no ROS import), the bridge
-and the viewers keep their own enums and tables for it. A value changed on one side only would
-silently mislabel roles, origins or lanes: this test names the copy that drifted.
+``rampgame_wire.enums`` is the one Python copy of the .msg constants (checked against them in
+src/rampgame_wire/test/test_enums.py); the scan below finds a second copy written by hand.
 """
 
 from __future__ import annotations
 
-from rampgame_msgs.msg import CavCommands, DriverInput, GameDecision, RadarDetections, VehicleStates
+import re
+from pathlib import Path
 
 from rampgame_bringup import markers
-from rampgame_cav.strategy import model
-from sumo_bridge import core, demand, frame, metrics, radar
+from rampgame_wire import enums
+from sumo_bridge import core
+
+SRC = Path(__file__).resolve().parents[1] / "src"
 
 
-def test_roles_v2v_kinds_and_game_types_match_the_messages():
-    assert {r.name: r.value for r in model.Role} == {
-        "FREE": CavCommands.ROLE_FREE, "LEADER": CavCommands.ROLE_LEADER, "FOLLOWER": CavCommands.ROLE_FOLLOWER}
-    assert {k.name: k.value for k in model.V2VKind} == {
-        "INVITATION": CavCommands.V2V_INVITATION, "RESPONSE": CavCommands.V2V_RESPONSE}
-    assert {g.name: g.value for g in model.GameType} == {
-        "NON_COOPERATIVE": GameDecision.GAME_NON_COOPERATIVE, "COOPERATIVE": GameDecision.GAME_COOPERATIVE}
+def test_one_palette_for_sumo_gui_and_the_markers():
+    assert set(enums.ROLE_RGBA) == set(enums.Role)
+    for role in enums.Role:  # sumo-gui (0-255) shows a role in the markers' colour (0-1)
+        assert core.ROLE_COLORS[role] == tuple(round(c * 255) for c in enums.ROLE_RGBA[role])
+    assert markers.ROLE_RGBA is enums.ROLE_RGBA and markers.FALLBACK_RGBA is enums.FALLBACK_RGBA
 
 
-def test_origins_lanes_and_sensors_match_the_messages():
-    assert {o.name: o.value for o in model.Origin} == {
-        "MAINLINE": VehicleStates.ORIGIN_MAINLINE, "RAMP": VehicleStates.ORIGIN_RAMP}
-    assert (demand.ORIGIN_MAINLINE, demand.ORIGIN_RAMP) == (VehicleStates.ORIGIN_MAINLINE, VehicleStates.ORIGIN_RAMP)
-    assert model.LANE_RAMP == frame.LANE_RAMP == metrics.LANE_RAMP == VehicleStates.LANE_RAMP
-    assert (radar.SENSOR_FRONT, radar.SENSOR_REAR) == (RadarDetections.SENSOR_FRONT, RadarDetections.SENSOR_REAR)
-    # the sentinel must not be a lane a command can name
-    assert CavCommands.NO_LANE_CHANGE < model.LANE_RAMP
-    assert (DriverInput.LANE_RIGHT, DriverInput.LANE_KEEP, DriverInput.LANE_LEFT) == (-1, 0, 1)
+# outside rampgame_wire: a module-level name of a wire constant bound to a number, or a table of names or
+# colours keyed by int literals (roles, origins, games)
+_COPY = re.compile(r"^(LANE_RAMP|RAMP_LANE|NO_LANE_CHANGE|ORIGIN_\w+|SENSOR_\w+|ROLE_\w+|V2V_\w+|GAME_\w+)\s*=\s*-?\d|"
+                   r"^\w+\s*=\s*\{\s*-?\d+\s*:\s*[(\"']", re.M)
 
 
-def test_the_role_colour_tables_cover_exactly_the_roles():
-    roles = {r.value for r in model.Role}
-    assert set(core.ROLE_COLORS) == roles
-    assert set(markers.ROLE_RGBA) == roles
-    # sumo-gui and the markers show a role in the same colour (0-255 against 0-1)
-    for role in roles:
-        assert tuple(round(c * 255) for c in markers.ROLE_RGBA[role]) == core.ROLE_COLORS[role]
+def test_no_module_outside_the_wire_package_copies_a_wire_constant():
+    copies = [f"{path.relative_to(SRC)}: {m.group(0)}" for path in SRC.rglob("*.py")
+              if "rampgame_wire" not in path.parts for m in _COPY.finditer(path.read_text())]
+    assert copies == []

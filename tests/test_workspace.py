@@ -11,7 +11,7 @@ import pytest
 
 from conftest import REPO
 
-PACKAGES = ["rampgame_cav", "sumo_bridge", "rampgame_bringup"]
+PACKAGES = ["rampgame_wire", "rampgame_cav", "sumo_bridge", "rampgame_bringup"]
 
 
 def _declared_executables() -> list[tuple[str, str]]:

@@ -5,9 +5,10 @@ from __future__ import annotations
 from pathlib import Path
 
 from rampgame_bringup.bag import read_messages
+from rampgame_wire.conversions import StatePairs
+from rampgame_wire.protocol import TOPIC_CAV_STATES, TOPIC_LEGACY_STATES, TOPIC_SCENARIO
 from sumo_bridge.metrics import MetricsCollector
 from sumo_bridge.moves import MovesModel
-from sumo_bridge.protocol import TOPIC_CAV_STATES, TOPIC_LEGACY_STATES, TOPIC_SCENARIO
 
 
 def metrics_from_bag(bag: Path) -> dict:
@@ -16,16 +17,14 @@ def metrics_from_bag(bag: Path) -> dict:
     if not (bag / "metadata.yaml").is_file():
         raise ValueError(f"{bag} is not a readable rosbag2 folder (no metadata.yaml)")
     collector = None
-    pending: dict[int, dict[str, object]] = {}
+    pairs = StatePairs()
     for topic, _, msg in read_messages(bag, [TOPIC_SCENARIO, TOPIC_LEGACY_STATES, TOPIC_CAV_STATES]):
         if topic == TOPIC_SCENARIO:
             collector = MetricsCollector(msg.step_length, msg.merge_zone_length)
             continue
-        parts = pending.setdefault(msg.step, {})
-        parts[topic] = msg
-        if len(parts) == 2 and collector is not None:
-            legacy, cavs = parts[TOPIC_LEGACY_STATES], parts[TOPIC_CAV_STATES]
-            del pending[msg.step]
+        pair = pairs.add(topic, msg)
+        if pair is not None and collector is not None:
+            legacy, cavs = pair
             collector.observe(msg.step, [*legacy.id, *cavs.id], [*legacy.origin, *cavs.origin],
                               [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed])
     if collector is None:

@@ -15,7 +15,7 @@ from rampgame_msgs.msg import GameDecisions, RunStatus
 from rclpy.node import Node
 
 from rampgame_bringup.node_main import run_node
-from sumo_bridge import protocol as p
+from rampgame_wire import protocol as p
 
 WINDOW_S = 5.0  # s of wall time over which the rates are measured
 
@@ -57,7 +57,8 @@ class Dashboard:
         rtf, games = self.rates()
         return (f"t {s.step * self.step_length:7.1f} s | RTF {rtf:5.1f}x | vehicles {s.vehicles_in_network:3d} | "
                 f"CAVs controlled {s.cavs_controlled:3d} (orphaned {s.orphaned_cavs}) | games/s {games:6.1f} | "
-                f"collisions {s.collisions} | fallback steps {s.fallback_steps}" + (" | finished" if s.finished else ""))
+                f"collisions {s.collisions} | fallback steps {s.fallback_steps}"
+                + (" | finished" if s.finished else ""))
 
 
 class DashboardNode(Node):

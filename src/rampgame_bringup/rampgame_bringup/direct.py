@@ -15,7 +15,9 @@ import numpy as np
 from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import Geometry, StrategyConfig, V2VMessage
 from rampgame_cav.strategy.batch import CavRows, RadarRows
-from sumo_bridge.core import BridgeCore, Command, StepData
+from rampgame_wire.conversions import radar_targets
+from rampgame_wire.records import Command
+from sumo_bridge.core import BridgeCore, StepData
 
 
 class DirectAgents:
@@ -45,13 +47,11 @@ class DirectAgents:
         cavs = CavRows(data.active_cavs, data.origin[rows], data.lane[rows], data.s[rows], data.speed[rows],
                        data.acceleration[rows], data.length[rows])
         r = data.radar
-        radar = RadarRows(r.first, r.count, [data.ids[i] for i in r.target.tolist()], data.lane[r.target],
-                          r.distance, r.range_rate, data.length[r.target])
+        track_id, lane, length = radar_targets(data)
+        radar = RadarRows(r.first, r.count, track_id, lane, r.distance, r.range_rate, length)
         commands, declared = [], []
         for agent in self.host.step(data.step, cavs, radar, {k: tuple(v) for k, v in inbox.items()}):
-            d = agent.decision
-            commands.append(Command(data.step, agent.vehicle_id, d.acceleration, d.target_lane, int(d.role),
-                                    signal_lane=d.signal_lane))
+            commands.append(agent.command(data.step))
             for m in agent.sent:
                 self._in_flight[(m.recipient, m.sender, int(m.kind), data.step)] = m
                 declared.append((m.sender, m.recipient, int(m.kind)))

@@ -19,16 +19,16 @@ from pathlib import Path
 import yaml
 
 from rampgame_bringup.runner import RunSpec, reserved_domain, ros_metrics, start_graph, stop_graph
-from sumo_bridge.demand import ORIGIN_RAMP, departures
+from rampgame_wire.enums import Origin
+from sumo_bridge.demand import departures
 from sumo_bridge.scenario import ScenarioConfig
-
 
 
 def pick_vehicle(scenario: ScenarioConfig, not_before: float = 8.0) -> str:
     """The first legacy ramp vehicle departing at ``not_before`` s or later (time to get ready)."""
     deps = departures(scenario.demand, scenario.network.geometry.mainline_lanes)
     for d in deps:
-        if d.origin == ORIGIN_RAMP and not d.is_cav and d.time >= not_before:
+        if d.origin == Origin.RAMP and not d.is_cav and d.time >= not_before:
             return d.vehicle_id
     raise ValueError(f"no legacy ramp vehicle departs after {not_before} s: lower --penetration or raise --duration")
 

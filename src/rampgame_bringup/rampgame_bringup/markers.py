@@ -17,13 +17,12 @@ from geometry_msgs.msg import Point
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
+from rampgame_wire.enums import FALLBACK_RGBA, ROLE_RGBA, GameType, Role
+
 FRAME = "map"
-ROLE_NAMES = {0: "free", 1: "leader", 2: "follower"}
-ROLE_RGBA = {0: (1.0, 0.0, 0.0, 1.0), 1: (1.0, 0.55, 0.0, 1.0), 2: (0.0, 0.47, 1.0, 1.0)}  # as in sumo-gui
 LEGACY_RGBA = (0.9, 0.9, 0.9, 1.0)
 HUMAN_RGBA = (1.0, 1.0, 0.0, 1.0)
-FALLBACK_RGBA = (0.6, 0.6, 0.6, 1.0)
-GAME_RGBA = {1: (0.0, 0.8, 0.0, 1.0), 0: (0.8, 0.0, 0.8, 1.0)}  # cooperative, non-cooperative
+GAME_RGBA = {GameType.COOPERATIVE: (0.0, 0.8, 0.0, 1.0), GameType.NON_COOPERATIVE: (0.8, 0.0, 0.8, 1.0)}
 WIDTH, HEIGHT = 1.8, 1.5  # m, vehicle box
 
 
@@ -70,9 +69,10 @@ def game_markers(stamp: Time, vehicles: Sequence[VehicleView], roles: dict[str, 
         if v.vehicle_id == human:
             rgba, label = HUMAN_RGBA, f"{v.vehicle_id} human"
         elif v.is_cav:
-            role = roles.get(v.vehicle_id, 0)
-            rgba = ROLE_RGBA.get(role, ROLE_RGBA[0]) if v.controlled else FALLBACK_RGBA
-            label = f"{v.vehicle_id} {ROLE_NAMES.get(role, 'free')}" if v.controlled else f"{v.vehicle_id} SUMO"
+            role = roles.get(v.vehicle_id, Role.FREE)
+            role = Role(role) if role in ROLE_RGBA else Role.FREE
+            rgba = ROLE_RGBA[role] if v.controlled else FALLBACK_RGBA
+            label = f"{v.vehicle_id} {role.name.lower()}" if v.controlled else f"{v.vehicle_id} SUMO"
         else:
             rgba, label = LEGACY_RGBA, ""
         box.color = _rgba(rgba)
@@ -91,7 +91,7 @@ def game_markers(stamp: Time, vehicles: Sequence[VehicleView], roles: dict[str, 
     for ego, competitor, game_type in games:
         if ego in centre and competitor in centre:
             links.points += [centre[ego], centre[competitor]]
-            links.colors += [_rgba(GAME_RGBA.get(game_type, GAME_RGBA[0]))] * 2
+            links.colors += [_rgba(GAME_RGBA.get(game_type, GAME_RGBA[GameType.NON_COOPERATIVE]))] * 2
     if links.points:
         out.markers.append(links)
     return out

@@ -16,7 +16,8 @@ from visualization_msgs.msg import MarkerArray
 
 from rampgame_bringup.markers import VehicleView, game_markers
 from rampgame_bringup.node_main import run_node
-from sumo_bridge import protocol as p
+from rampgame_wire import protocol as p
+from rampgame_wire.conversions import StatePairs
 
 
 def vehicle_views(*batches: VehicleStates, cav: tuple[bool, ...]) -> list[VehicleView]:
@@ -36,7 +37,8 @@ class GameMarkersNode(Node):
         self.human = ""
         self.published = 0
         self.done = False
-        self._states: dict[int, dict[str, VehicleStates]] = defaultdict(dict)
+        self._pairs = StatePairs()
+        self._complete: dict[int, tuple[VehicleStates, VehicleStates]] = {}  # step -> (legacy, cavs)
         self._roles: dict[int, dict[str, int]] = defaultdict(dict)
         self._games: dict[int, list[tuple[str, str, int]]] = defaultdict(list)
         self._pub = self.create_publisher(MarkerArray, p.TOPIC_MARKERS, p.STEP_QOS)
@@ -60,16 +62,17 @@ class GameMarkersNode(Node):
         self._games[msg.step] += [(d.ego, d.competitor, d.game_type) for d in msg.decisions]
 
     def _on_states(self, topic: str, msg: VehicleStates) -> None:
-        self._states[msg.step][topic] = msg
-        if len(self._states[msg.step]) < 2:
+        pair = self._pairs.add(topic, msg)
+        if pair is None:
             return
-        for step in sorted(k for k in self._states if k < msg.step):
-            parts = self._states.pop(step)
+        self._complete[msg.step] = pair
+        self._pairs.drop_before(msg.step)
+        for step in sorted(k for k in self._complete if k < msg.step):
+            legacy, cavs = self._complete.pop(step)
             roles, games = self._roles.pop(step, {}), self._games.pop(step, [])
-            if len(parts) == 2 and step % self.period == 0:
-                views = vehicle_views(parts[p.TOPIC_LEGACY_STATES], parts[p.TOPIC_CAV_STATES], cav=(False, True))
-                self._pub.publish(game_markers(parts[p.TOPIC_CAV_STATES].header.stamp, views, roles, games,
-                                               self.human))
+            if step % self.period == 0:
+                views = vehicle_views(legacy, cavs, cav=(False, True))
+                self._pub.publish(game_markers(cavs.header.stamp, views, roles, games, self.human))
                 self.published += 1
         for table in (self._roles, self._games):
             for step in [k for k in table if k < msg.step]:

@@ -20,10 +20,9 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from rampgame_bringup.bag import read_messages  # noqa: E402
-from sumo_bridge import protocol as p  # noqa: E402
+from rampgame_wire import protocol as p  # noqa: E402
+from rampgame_wire.enums import LANE_RAMP, Role  # noqa: E402
 
-RAMP_LANE = -1
-ROLE_LABELS = ("free", "leader", "follower")
 TIME_SPACE_EVERY = 5  # steps between the samples of the time-space diagram (10 Hz)
 
 
@@ -71,7 +70,7 @@ def merges(tracks: dict[str, Track]) -> list[Merge]:
     events = []
     for vid, track in tracks.items():
         for before, after in zip(track.rows, track.rows[1:]):
-            if before[3] == RAMP_LANE and after[3] > RAMP_LANE:
+            if before[3] == LANE_RAMP and after[3] > LANE_RAMP:
                 events.append(Merge(vid, after[0], after[1], after[2], after[3]))
                 break
     return sorted(events, key=lambda m: (m.time, m.vehicle_id))
@@ -161,13 +160,13 @@ def plot_merge(bag: Path, vehicle: str, out: Path) -> dict:
     speed_ax.set_ylabel("speed (m/s)")
     speed_ax.legend(loc="lower left")
     gap_ax.set_ylabel("gap (m), bumper to bumper")
-    role_ax.set_yticks(range(3), ROLE_LABELS)
+    role_ax.set_yticks([r.value for r in Role], [r.name.lower() for r in Role])
     role_ax.set_ylabel("role in their game")
     role_ax.set_xlabel("time (s); dashed: the merge")
     speed_ax.set_title(f"merge of {vehicle} at t = {merge.time:.2f} s, s = {merge.s:.1f} m; competitor {competitor}")
     _save(fig, out)
-    return {"vehicle_id": vehicle, "merge_time_s": float(merge.time), "merge_s_m": float(merge.s), "competitor": competitor,
-            "plot": str(out)}
+    return {"vehicle_id": vehicle, "merge_time_s": float(merge.time), "merge_s_m": float(merge.s),
+            "competitor": competitor, "plot": str(out)}
 
 
 def _save(fig, out: Path) -> Path:

@@ -25,7 +25,7 @@ from visualization_msgs.msg import MarkerArray
 
 from rampgame_bringup.bag import BagWriter
 from rampgame_bringup.node_main import run_node
-from sumo_bridge import protocol as p
+from rampgame_wire import protocol as p
 
 RECORDED = {
     p.TOPIC_CLOCK: (Clock, "rosgraph_msgs/msg/Clock", p.CLOCK_QOS),

@@ -78,7 +78,7 @@ def _table(rows: list[dict], quantity: str, paper: dict, unit: str, better: str,
                 ours_change = (m - base) / base * 100 if better == "higher" else (base - m) / base * 100
                 if p_values:
                     pb = p_values[0]
-                    paper_change = (p_values[k] - pb) / pb * 100 if better == "higher" else (pb - p_values[k]) / pb * 100
+                    paper_change = ((p_values[k] - pb) if better == "higher" else (pb - p_values[k])) / pb * 100
                     changes.append(f"{ours_change:.1f} ({paper_change:.1f})" if math.isfinite(ours_change) else "n/a")
                 else:
                     changes.append(f"{ours_change:.1f}" if math.isfinite(ours_change) else "n/a")

@@ -62,7 +62,8 @@ def safety_report(root: Path) -> str:
             ttc = [r["min_ttc_s"] for r in ok if isinstance(r["min_ttc_s"], float)]
             brakes = [int(r["emergency_brakes"]) for r in ok]
             gains = ("", "") if penetration == 0.0 else tuple(
-                _percent(_gain(rows, baseline, demand, penetration, f"{c}_avg_speed_mps")) for c in ("ramp", "mainline"))
+                _percent(_gain(rows, baseline, demand, penetration, f"{c}_avg_speed_mps"))
+                for c in ("ramp", "mainline"))
             lines.append(
                 f"| {name} | {demand:g} | {100 * penetration:.0f} % | {len(cell)} ({failed}) | {collisions} "
                 f"({sum(int(r['cav_collisions']) for r in ok)}) | {teleports} "

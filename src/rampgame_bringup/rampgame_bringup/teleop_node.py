@@ -1,7 +1,8 @@
 """The ``teleop`` node: a person drives one vehicle from the terminal (keys in rampgame_bringup.driving).
 
 Publishes DriverInput on /driver_input at every key press (and, after the first key, once a
-second, so that the held input survives a lost message; before the first key SUMO drives) and shows the vehicle's speed and lane from
+second, so that the held input survives a lost message; before the first key SUMO drives) and shows the
+vehicle's speed and lane from
 /legacy_states. The bridge must name the same vehicle in ``scenario.bridge.human_vehicle``
 and should run with ``scenario.bridge.realtime: true`` (scripts/drive.sh does both).
 """
@@ -19,9 +20,10 @@ from rclpy.node import Node
 
 from rampgame_bringup.driving import HELP, Pedals, split_keys
 from rampgame_bringup.node_main import run_node
-from sumo_bridge.protocol import INPUT_QOS, STEP_QOS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES, TOPIC_RUN_STATUS
+from rampgame_wire.enums import LANE_RAMP
+from rampgame_wire.protocol import INPUT_QOS, STEP_QOS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES, TOPIC_RUN_STATUS
 
-LANE_NAMES = {-1: "ramp/acceleration lane"}
+LANE_NAMES = {LANE_RAMP: "ramp/acceleration lane"}
 
 
 class TeleopNode(Node):

@@ -15,7 +15,6 @@ import sys
 import time
 from collections import defaultdict
 
-import numpy as np
 import rclpy
 from rampgame_msgs.msg import (CavCommands, GameDecision, GameDecisions, GameInvitations, GameResponses,
                                RadarDetections, RunStatus, ScenarioInfo, StepInfo, VehicleStates)
@@ -28,9 +27,11 @@ from rclpy.utilities import remove_ros_args
 from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import Geometry, Origin, StrategyConfig, V2VKind, V2VMessage, strategy_factory
 from rampgame_cav.strategy.batch import CavRows, RadarRows
-from sumo_bridge.protocol import (LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_DECISIONS,
-                                  TOPIC_INVITATIONS, TOPIC_RADAR, TOPIC_RESPONSES, TOPIC_RUN_STATUS, TOPIC_SCENARIO,
-                                  TOPIC_STEP, partition_of, stamp)
+from rampgame_wire.conversions import (append_command, append_declared, append_v2v, deliveries, radar_columns,
+                                       state_columns, v2v_entries)
+from rampgame_wire.protocol import (LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_DECISIONS,
+                                    TOPIC_INVITATIONS, TOPIC_RADAR, TOPIC_RESPONSES, TOPIC_RUN_STATUS, TOPIC_SCENARIO,
+                                    TOPIC_STEP, partition_of, stamp)
 
 V2VKey = tuple[str, str, int, int]  # recipient, sender, kind, sent step
 
@@ -65,19 +66,15 @@ class StepBuffer:
 
         An entry is malformed when it has a non-finite or negative value, an unknown origin, or
         when the batch's arrays are ragged (the entries past the shortest array)."""
-        lengths = [len(msg.sender), len(msg.recipient), len(msg.s), len(msg.speed), len(msg.acceleration),
-                   len(msg.length), len(msg.origin), len(msg.lane), len(msg.cost_lead), len(msg.cost_follow)]
-        n = min(lengths)
-        self.malformed += max(lengths) - n
-        for i in range(n):
-            if not wanted(msg.recipient[i]):
+        entries, ragged = v2v_entries(msg)
+        self.malformed += ragged
+        for sender, recipient, s, speed, acceleration, length, origin, lane, cost_lead, cost_follow in entries:
+            if not wanted(recipient):
                 continue
-            key = (msg.recipient[i], msg.sender[i], int(kind), msg.step)
+            key = (recipient, sender, int(kind), msg.step)
             try:
-                self.v2v[key] = V2VMessage(kind, msg.sender[i], msg.recipient[i], msg.step, float(msg.s[i]),
-                                           float(msg.speed[i]), float(msg.acceleration[i]), float(msg.length[i]),
-                                           Origin(msg.origin[i]), int(msg.lane[i]), float(msg.cost_lead[i]),
-                                           float(msg.cost_follow[i]))
+                self.v2v[key] = V2VMessage(kind, sender, recipient, msg.step, s, speed, acceleration, length,
+                                           Origin(origin), lane, cost_lead, cost_follow)
             except ValueError:
                 self.malformed += 1  # a CAV cannot trust it: it counts as lost
                 self.dropped.add(key)
@@ -229,8 +226,7 @@ class CavFleetNode(Node):
             states, radar = buffer.cav_states.get(k), buffer.radar.get(k)
             if states is None or radar is None:
                 return False
-            due = [(info.v2v_recipient[i], info.v2v_sender[i], int(info.v2v_kind[i]), int(info.v2v_sent_step[i]))
-                   for i in range(len(info.v2v_recipient)) if self.hosts(info.v2v_recipient[i])]
+            due = [key for key in deliveries(info) if self.hosts(key[0])]
             # a message sent before this fleet joined will never come, a malformed one was dropped: both are lost
             due = [key for key in due
                    if key not in buffer.dropped and (key in buffer.v2v or key[3] >= self.first_step)]
@@ -245,15 +241,8 @@ class CavFleetNode(Node):
         inbox: dict[str, list[V2VMessage]] = defaultdict(list)
         for key in due:
             inbox[key[0]].append(self.buffer.v2v.pop(key))
-        row = {vid: i for i, vid in enumerate(states.id)}
-        block = {vid: i for i, vid in enumerate(radar.cav_id)}
-        rows = np.array([row[v] for v in ours], dtype=np.int64)
-        blocks = np.array([block[v] for v in ours], dtype=np.int64)
-        cavs = CavRows(ours, *(np.asarray(getattr(states, f))[rows]
-                               for f in ("origin", "lane", "s", "speed", "acceleration", "length")))
-        radar_rows = RadarRows(np.asarray(radar.first)[blocks], np.asarray(radar.count)[blocks], radar.track_id,
-                               np.asarray(radar.lane), np.asarray(radar.distance), np.asarray(radar.range_rate),
-                               np.asarray(radar.length))
+        cavs = CavRows(ours, *state_columns(states, ours))
+        radar_rows = RadarRows(*radar_columns(radar, ours))
         commands = CavCommands(step=k, host=self.get_fully_qualified_name(), partition_index=self._index,
                                partition_count=0 if self._only else self._count)
         invitations, responses = GameInvitations(step=k), GameResponses(step=k)
@@ -266,16 +255,10 @@ class CavFleetNode(Node):
                 self._create_agent(vehicle_id)
         for agent in self.host.step(k, cavs, radar_rows, {v: tuple(m) for v, m in inbox.items()}):
             vehicle_id, d = agent.vehicle_id, agent.decision
-            commands.vehicle_id.append(vehicle_id)
-            commands.acceleration.append(d.acceleration)
-            commands.target_lane.append(CavCommands.NO_LANE_CHANGE if d.target_lane is None else d.target_lane)
-            commands.role.append(int(d.role))
-            commands.signal_lane.append(CavCommands.NO_LANE_CHANGE if d.signal_lane is None else d.signal_lane)
+            append_command(commands, agent.command(k))
             for m in agent.sent:
-                _append_v2v(invitations if m.kind == V2VKind.INVITATION else responses, m)
-                commands.v2v_sender.append(m.sender)
-                commands.v2v_recipient.append(m.recipient)
-                commands.v2v_kind.append(int(m.kind))
+                append_v2v(invitations if m.kind == V2VKind.INVITATION else responses, m)
+                append_declared(commands, m.sender, m.recipient, m.kind)
             for g in d.games if report_games else ():
                 decisions.decisions.append(GameDecision(
                     ego=vehicle_id, competitor=g.competitor, game_type=int(g.game_type), role=int(g.role),
@@ -306,21 +289,6 @@ class CavFleetNode(Node):
             agent.destroy_node()
         self.agents.clear()
         super().destroy_node()
-
-
-def _append_v2v(batch: GameInvitations | GameResponses, m: V2VMessage) -> None:
-    batch.sender.append(m.sender)
-    batch.recipient.append(m.recipient)
-    if isinstance(batch, GameResponses):
-        batch.invitation_step.append(max(0, m.sent_step - 1))
-    batch.s.append(m.s)
-    batch.speed.append(m.speed)
-    batch.acceleration.append(m.acceleration)
-    batch.length.append(m.length)
-    batch.origin.append(int(m.origin))
-    batch.lane.append(int(m.lane))
-    batch.cost_lead.append(m.cost_lead)
-    batch.cost_follow.append(m.cost_follow)
 
 
 def _main(argv: list[str] | None, prog: str, description: str) -> None:

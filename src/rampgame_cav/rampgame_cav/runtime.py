@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from rampgame_cav.strategy import (Decision, GameTheoryStrategy, Geometry, Origin, StrategyConfig, V2VMessage,
                                    strategy_factory)
 from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, Inbox, PerVehicleBatch, RadarRows
+from rampgame_wire.records import Command
 
 
 @dataclass(slots=True)
@@ -25,6 +26,11 @@ class AgentStep:
     vehicle_id: str
     decision: Decision
     sent: list[V2VMessage]  # as they will be delivered (sender state of this step)
+
+    def command(self, step: int) -> Command:
+        """The decision as the command the bridge applies at ``step``."""
+        d = self.decision
+        return Command(step, self.vehicle_id, d.acceleration, d.target_lane, int(d.role), signal_lane=d.signal_lane)
 
 
 class AgentHost:

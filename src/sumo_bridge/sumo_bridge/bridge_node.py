@@ -36,96 +36,21 @@ from rclpy.utilities import remove_ros_args
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import UInt64
 
-from sumo_bridge.core import BridgeCore, Command, DriverInput as DriverInputRecord, StepData
+from rampgame_wire.conversions import commands_from, radar_detections, status_counts, step_info, vehicle_states
+from rampgame_wire.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, RECORDER_PROGRESS_EVERY, STEP_QOS,
+                                    TOPIC_CAV_STATES, TOPIC_CLOCK, TOPIC_COMMANDS, TOPIC_DRIVER_INPUT,
+                                    TOPIC_LEGACY_STATES, TOPIC_RADAR, TOPIC_RECORDER_PROGRESS, TOPIC_RUN_STATUS,
+                                    TOPIC_SCENARIO, TOPIC_STEP, partition_of, stamp)
+from rampgame_wire.records import Command
+from sumo_bridge.core import BridgeCore, DriverInput as DriverInputRecord
 from sumo_bridge.metrics import MetricsCollector
 from sumo_bridge.moves import MovesModel
 from sumo_bridge.parameters import config_mapping_from_parameters, declare_config_parameters
-from sumo_bridge.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, RECORDER_PROGRESS_EVERY, STEP_QOS,
-                                  TOPIC_CAV_STATES, TOPIC_CLOCK, TOPIC_RECORDER_PROGRESS,
-                                  TOPIC_COMMANDS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES, TOPIC_RADAR,
-                                  TOPIC_RUN_STATUS, TOPIC_SCENARIO, TOPIC_STEP, partition_of, stamp)
 from sumo_bridge.scenario import ScenarioConfig
 
-NO_LANE_CHANGE = CavCommands.NO_LANE_CHANGE
 FREE_RUN_BURST = 200  # steps advanced per timer tick while no CAV is active
 FINISH_ACK_TIMEOUT_S = 10.0
 RECORDER_TIMEOUT_S = 30.0  # s of wall time a recorder may stay silent while the bridge waits for it
-
-
-def vehicle_states(data: StepData, mask, frame_id: str = "merge") -> VehicleStates:
-    """The VehicleStates message of the vehicles selected by boolean ``mask``."""
-    msg = VehicleStates()
-    msg.header.stamp = stamp(data.time)
-    msg.header.frame_id = frame_id
-    msg.step = data.step
-    msg.id = [vid for vid, keep in zip(data.ids, mask) if keep]
-    msg.origin = data.origin[mask].tolist()
-    msg.lane = data.lane[mask].tolist()
-    msg.s = data.s[mask].tolist()
-    msg.speed = data.speed[mask].tolist()
-    msg.acceleration = data.acceleration[mask].tolist()
-    msg.length = data.length[mask].tolist()
-    msg.x = data.x[mask].tolist()
-    msg.y = data.y[mask].tolist()
-    msg.heading = data.heading[mask].tolist()
-    msg.controlled = data.controlled[mask].tolist()
-    return msg
-
-
-def radar_detections(data: StepData) -> RadarDetections:
-    """The RadarDetections message of every active CAV."""
-    r = data.radar
-    msg = RadarDetections()
-    msg.header.stamp = stamp(data.time)
-    msg.header.frame_id = "merge"
-    msg.step = data.step
-    msg.cav_id = list(data.active_cavs)
-    msg.first = r.first.tolist()
-    msg.count = r.count.tolist()
-    msg.track_id = [data.ids[i] for i in r.target.tolist()]
-    msg.sensor = r.sensor.tolist()
-    msg.lane = data.lane[r.target].tolist()
-    msg.distance = r.distance.tolist()
-    msg.range_rate = r.range_rate.tolist()
-    msg.length = data.length[r.target].tolist()
-    return msg
-
-
-def step_info(data: StepData, step_length: float) -> StepInfo:
-    """The StepInfo tick of a step."""
-    msg = StepInfo()
-    msg.header.stamp = stamp(data.time)
-    msg.step = data.step
-    msg.sim_time = data.time
-    msg.step_length = step_length
-    msg.active_cavs = list(data.active_cavs)
-    msg.entered = list(data.entered)
-    msg.left = list(data.left)
-    msg.v2v_recipient = [d.recipient for d in data.deliveries]
-    msg.v2v_sender = [d.sender for d in data.deliveries]
-    msg.v2v_kind = [d.kind for d in data.deliveries]
-    msg.v2v_sent_step = [d.sent_step for d in data.deliveries]
-    return msg
-
-
-def status_counts(msg: RunStatus) -> tuple[int, ...]:
-    """What a RunStatus reports, without its step: /run_status goes out when this changes."""
-    return (msg.vehicles_in_network, msg.cavs_controlled, msg.collisions, msg.fallback_steps, msg.orphaned_cavs,
-            msg.rejected_commands, msg.clamped_commands, msg.finished)
-
-
-def commands_from(msg: CavCommands) -> tuple[list[Command], list[tuple[str, str, int]]]:
-    """Commands and V2V declarations of one CavCommands batch (ragged arrays are cut short)."""
-    n = min(len(msg.vehicle_id), len(msg.acceleration), len(msg.target_lane), len(msg.role))
-    signals = [None if lane == NO_LANE_CHANGE else int(lane) for lane in msg.signal_lane[:n]]
-    signals += [None] * (n - len(signals))
-    commands = [Command(msg.step, msg.vehicle_id[i], float(msg.acceleration[i]),
-                        None if msg.target_lane[i] == NO_LANE_CHANGE else int(msg.target_lane[i]), int(msg.role[i]),
-                        msg.host, signals[i])
-                for i in range(n)]
-    m = min(len(msg.v2v_sender), len(msg.v2v_recipient), len(msg.v2v_kind))
-    declared = [(msg.v2v_sender[i], msg.v2v_recipient[i], int(msg.v2v_kind[i])) for i in range(m)]
-    return commands, declared
 
 
 class SumoBridgeNode(Node):
@@ -358,7 +283,8 @@ class SumoBridgeNode(Node):
         data = self.core.current
         msg = RunStatus(step=data.step, vehicles_in_network=len(data.ids),
                         cavs_controlled=int(data.controlled.sum()), collisions=c.collisions,
-                        fallback_steps=c.fallback_steps, orphaned_cavs=len(self.orphans), rejected_commands=c.rejected_commands,
+                        fallback_steps=c.fallback_steps, orphaned_cavs=len(self.orphans),
+                        rejected_commands=c.rejected_commands,
                         clamped_commands=c.clamped_commands, finished=finished)
         msg.header.stamp = stamp(data.time)
         return msg

@@ -18,7 +18,10 @@ from pathlib import Path
 
 import numpy as np
 
-from sumo_bridge.demand import CAV_TYPE, ORIGIN_RAMP, Departure, departures, routes_xml, with_human_driver
+from rampgame_wire.enums import FALLBACK_RGBA, ROLE_RGBA, Origin, Role, rgba_255
+from rampgame_wire.records import Command
+
+from sumo_bridge.demand import CAV_TYPE, Departure, departures, routes_xml, with_human_driver
 from sumo_bridge.frame import MergeFrame, build_frame
 from sumo_bridge.network import build_network
 from sumo_bridge.radar import Radar, RadarReturns
@@ -27,23 +30,10 @@ from sumo_bridge.simulation import SumoOptions, SumoSimulation, VehicleSample
 from sumo_bridge.v2v import Delivery, V2VChannel
 
 LOG = logging.getLogger("sumo_bridge")
-ROLE_COLORS = {0: (255, 0, 0, 255), 1: (255, 140, 0, 255), 2: (0, 120, 255, 255)}  # free, leader, follower
-FALLBACK_COLOR = (160, 160, 160, 255)
+ROLE_COLORS = {role: rgba_255(rgba) for role, rgba in ROLE_RGBA.items()}  # sumo-gui 0-255, as the markers
+FALLBACK_COLOR = rgba_255(FALLBACK_RGBA)
 RADAR_RANGE_COLOR = (0, 200, 255, 40)  # translucent: the road stays visible under it
 EMERGENCY_MARGIN = 0.01  # m/s^2 beyond vehicles.decel before a braking counts as an emergency
-
-
-@dataclass(frozen=True, slots=True)
-class Command:
-    """One CAV's command for step ``step`` (CavCommands.msg entry)."""
-
-    step: int
-    vehicle_id: str
-    acceleration: float         # m/s^2
-    target_lane: int | None     # logical lane, or None
-    role: int = 0               # CavCommands.ROLE_*, for the live view
-    host: str = ""              # the agent host that sent it (CavCommands.host)
-    signal_lane: int | None = None  # logical lane the CAV signals it wants (its blinker), or None
 
 
 @dataclass(frozen=True, slots=True)
@@ -126,7 +116,7 @@ class BridgeCore:
         self.routes = source.routes()
         self.frame: MergeFrame = build_frame(net_file, self.routes)
         self.departures: list[Departure] = with_human_driver(departures(scenario.demand, self.frame.mainline_lanes),
-                                                                 scenario.bridge.human_vehicle)
+                                                             scenario.bridge.human_vehicle)
         self._origin = {d.vehicle_id: d.origin for d in self.departures}
         self._cav_ids = {d.vehicle_id for d in self.departures if d.type_id == CAV_TYPE}
         route_file = self.work_dir / "scenario.rou.xml"
@@ -226,7 +216,7 @@ class BridgeCore:
         self._signal(command, sample, lane_index is None)
         self.counters.controlled_steps += 1
         if self.scenario.bridge.gui:
-            self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[0]))
+            self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[Role.FREE]))
 
     def _hold(self, vehicle_id: str, sample: VehicleSample, acceleration: float, lane_index: int | None) -> None:
         """Take the vehicle from SUMO's driver if needed, hold ``acceleration`` (clamped) for one step within
@@ -402,7 +392,7 @@ class BridgeCore:
 
     def is_ramp_vehicle(self, vehicle_id: str) -> bool:
         """Whether the vehicle entered on the ramp."""
-        return self._origin.get(vehicle_id) == ORIGIN_RAMP
+        return self._origin.get(vehicle_id) == Origin.RAMP
 
     def close(self) -> None:
         """End SUMO (writes tripinfo)."""

@@ -15,10 +15,10 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from rampgame_wire.enums import Origin
+
 from sumo_bridge.frame import Routes
 
-ORIGIN_MAINLINE = 0
-ORIGIN_RAMP = 1
 CAV_TYPE = "cav"
 HUMAN_TYPE = "human"  # the vehicle a person drives (scenario.bridge.human_vehicle)
 _STREAM_DEPARTURES, _STREAM_DRIVERS, _STREAM_CAVS = 1, 2, 3
@@ -111,18 +111,18 @@ def departures(spec: DemandSpec, mainline_lanes: int) -> list[Departure]:
     type_index = _stream(spec.seed, _STREAM_DRIVERS).integers(0, spec.driver_types, size=count)
     cav_draw = _stream(spec.seed, _STREAM_CAVS).random(count)
     result = []
-    counters = {ORIGIN_MAINLINE: 0, ORIGIN_RAMP: 0}
+    counters = {Origin.MAINLINE: 0, Origin.RAMP: 0}
     for i, time in enumerate(times):
-        origin = ORIGIN_RAMP if on_ramp[i] else ORIGIN_MAINLINE
+        origin = Origin.RAMP if on_ramp[i] else Origin.MAINLINE
         counters[origin] += 1
         is_cav = bool(cav_draw[i] < spec.penetration)
-        prefix = "ramp" if origin == ORIGIN_RAMP else "main"
+        prefix = "ramp" if origin == Origin.RAMP else "main"
         result.append(Departure(
             vehicle_id=f"{prefix}.{counters[origin]}",
             time=round(time, 2),
             origin=origin,
-            depart_lane=0 if origin == ORIGIN_RAMP else int(lanes[i]),
-            depart_speed=spec.ramp_depart_speed if origin == ORIGIN_RAMP else spec.mainline_depart_speed,
+            depart_lane=0 if origin == Origin.RAMP else int(lanes[i]),
+            depart_speed=spec.ramp_depart_speed if origin == Origin.RAMP else spec.mainline_depart_speed,
             type_id=CAV_TYPE if is_cav else f"driver{int(type_index[i])}",
             is_cav=is_cav,
         ))
@@ -207,7 +207,7 @@ def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departu
     lines.append(f'    <route id="mainline" edges="{" ".join(routes.mainline)}"/>')
     lines.append(f'    <route id="ramp" edges="{" ".join(routes.ramp)}"/>')
     for dep in deps:
-        route = "ramp" if dep.origin == ORIGIN_RAMP else "mainline"
+        route = "ramp" if dep.origin == Origin.RAMP else "mainline"
         desired = min(v.max_speed, types[dep.type_id]["speedFactor"] * speed_limit)
         lines.append(
             f'    <vehicle id="{dep.vehicle_id}" type="{dep.type_id}" route="{route}" depart="{dep.time:.2f}" '

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import sumolib
 
-LANE_RAMP = -1
+from rampgame_wire.enums import LANE_RAMP
 
 
 @dataclass(frozen=True)

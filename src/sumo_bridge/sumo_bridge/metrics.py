@@ -19,11 +19,12 @@ from pathlib import Path
 
 import numpy as np
 
+from rampgame_wire.enums import LANE_RAMP, Origin
+
 from sumo_bridge.core import StepData
 from sumo_bridge.moves import METERS_PER_MILE, MovesModel
 
-LANE_RAMP = -1
-CLASSES = {0: "mainline", 1: "ramp"}
+CLASSES = {Origin.MAINLINE: "mainline", Origin.RAMP: "ramp"}
 STOP_SPEED = 0.1  # m/s
 TTC_LOW = 1.5     # s, counted as a low-TTC vehicle-step
 COLLECTED_FILE = "collected_metrics.json"

@@ -16,8 +16,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-SENSOR_FRONT = 0
-SENSOR_REAR = 1
+from rampgame_wire.enums import Sensor
 
 
 @dataclass(frozen=True)
@@ -54,7 +53,7 @@ class RadarReturns:
     first: np.ndarray       # per CAV: index of its first detection
     count: np.ndarray       # per CAV: number of detections
     target: np.ndarray      # per detection: index of the detected vehicle in the step's arrays
-    sensor: np.ndarray      # per detection: SENSOR_FRONT or SENSOR_REAR
+    sensor: np.ndarray      # per detection: Sensor.FRONT or Sensor.REAR
     distance: np.ndarray    # m, noisy
     range_rate: np.ndarray  # m/s, noisy
 
@@ -106,7 +105,7 @@ class Radar:
         valid[:, :, 0], valid[:, :, 1] = ahead_ok, behind_ok
         slot, column = np.nonzero(valid.reshape(n_cav, -1))
         target = targets.reshape(n_cav, -1)[slot, column]
-        sensor = np.where(column % 2 == 0, SENSOR_FRONT, SENSOR_REAR).astype(np.uint8)
+        sensor = np.where(column % 2 == 0, Sensor.FRONT, Sensor.REAR).astype(np.uint8)
         owner = cav_index[slot]
         # misses and noise drawn for every true target in a fixed order: deterministic per seed
         n = len(target)

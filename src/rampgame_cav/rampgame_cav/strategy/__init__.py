@@ -7,9 +7,10 @@ the paper to its function.
 
 from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.interface import MergingStrategy, strategy_factory
-from rampgame_cav.strategy.model import (LANE_RAMP, Decision, Detection, EgoState, GameRecord, GameType,
-                                         Geometry, Observation, Origin, OutgoingV2V, Role, V2VKind, V2VMessage)
+from rampgame_cav.strategy.model import (Decision, Detection, EgoState, GameRecord, Geometry, Observation,
+                                         OutgoingV2V, V2VMessage)
 from rampgame_cav.strategy.pipeline import GameTheoryStrategy
+from rampgame_wire.enums import LANE_RAMP, GameType, Origin, Role, V2VKind
 
 __all__ = ["StrategyConfig", "MergingStrategy", "strategy_factory", "GameTheoryStrategy", "LANE_RAMP",
            "Decision", "Detection", "EgoState", "GameRecord", "GameType", "Geometry", "Observation",

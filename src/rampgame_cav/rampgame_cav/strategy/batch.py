@@ -26,9 +26,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from rampgame_cav.strategy.config import StrategyConfig
-from rampgame_cav.strategy.model import (LANE_RAMP, Decision, Detection, EgoState, Geometry, Observation, Origin,
-                                         V2VKind, V2VMessage)
+from rampgame_cav.strategy.model import Decision, Detection, EgoState, Geometry, Observation, V2VMessage
 from rampgame_cav.strategy.pipeline import GameTheoryStrategy, free_road_decision
+from rampgame_wire.enums import LANE_RAMP, Origin, V2VKind
 
 if TYPE_CHECKING:
     from rampgame_cav.strategy.interface import MergingStrategy

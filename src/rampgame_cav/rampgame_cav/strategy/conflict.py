@@ -9,7 +9,8 @@ the horizon is a potential conflict.
 from __future__ import annotations
 
 from rampgame_cav.strategy.config import StrategyConfig
-from rampgame_cav.strategy.model import LANE_RAMP, Detection, EgoState, Geometry
+from rampgame_cav.strategy.model import Detection, EgoState, Geometry
+from rampgame_wire.enums import LANE_RAMP
 
 
 def safe_distance(config: StrategyConfig, ego_speed: float) -> float:

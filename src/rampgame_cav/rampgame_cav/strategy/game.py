@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from rampgame_cav.strategy.model import Role
+from rampgame_wire.enums import Role
 
 INFEASIBLE = math.inf
 # an action the geometry rules out (the paper: "infinity or a very large number"); finite so it can be shared

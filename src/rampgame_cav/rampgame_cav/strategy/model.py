@@ -15,38 +15,8 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
-from enum import IntEnum
 
-LANE_RAMP = -1
-
-
-class Origin(IntEnum):
-    """Where a vehicle entered the study section (values match VehicleStates.ORIGIN_*)."""
-
-    MAINLINE = 0
-    RAMP = 1
-
-
-class Role(IntEnum):
-    """A player's role in a game (values match CavCommands.ROLE_*)."""
-
-    FREE = 0
-    LEADER = 1
-    FOLLOWER = 2
-
-
-class GameType(IntEnum):
-    """Kinds of two-player games (values match GameDecision.GAME_*)."""
-
-    NON_COOPERATIVE = 0
-    COOPERATIVE = 1
-
-
-class V2VKind(IntEnum):
-    """V2V message kinds (values match CavCommands.V2V_*)."""
-
-    INVITATION = 0
-    RESPONSE = 1
+from rampgame_wire.enums import GameType, Origin, Role, V2VKind
 
 
 def _not_finite(owner: str, **values: float) -> ValueError:

@@ -16,10 +16,11 @@ from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_accel
 from rampgame_cav.strategy.costs import cost_mainline, cost_ramp, mobility, predicted, risk_1, risk_d2e
 from rampgame_cav.strategy.game import UNREACHABLE_COST, solve_cooperative, solve_non_cooperative
 from rampgame_cav.strategy.lanes import is_lane_change_safe, neighbours
-from rampgame_cav.strategy.model import (LANE_RAMP, Decision, Detection, EgoState, GameRecord, GameType,
-                                         Observation, OutgoingV2V, Role, V2VKind, V2VMessage)
+from rampgame_cav.strategy.model import (Decision, Detection, EgoState, GameRecord, Observation, OutgoingV2V,
+                                         V2VMessage)
 from rampgame_cav.strategy.players import PlayerKind, PlayerRegistry
 from rampgame_cav.strategy.tracking import TrackMemory
+from rampgame_wire.enums import LANE_RAMP, GameType, Role, V2VKind
 
 NAN = math.nan
 
@@ -210,7 +211,8 @@ class GameTheoryStrategy:
         # end of the merging zone; otherwise that order is unreachable (a stand-off at the end of the zone)
         last_front = zone_end - cfg.zone_end_margin
         if ego.lane != LANE_RAMP:
-            cost_lead, cost_follow = cost_mainline(risk_lead, mobility_lead), cost_mainline(risk_follow, mobility_follow)
+            cost_lead = cost_mainline(risk_lead, mobility_lead)
+            cost_follow = cost_mainline(risk_follow, mobility_follow)
             if competitor.lane == LANE_RAMP and ego_following[0] + competitor.length + cfg.min_gap > last_front:
                 cost_follow = UNREACHABLE_COST
             return cost_lead, cost_follow

@@ -5,9 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from sumo_bridge.radar import SENSOR_FRONT, SENSOR_REAR, Radar, RadarConfig
-
-LANE_RAMP = -1
+from rampgame_wire.enums import LANE_RAMP, Sensor
+from sumo_bridge.radar import Radar, RadarConfig
 
 
 def _traffic(rng: np.random.Generator, n: int = 80):
@@ -47,7 +46,7 @@ def test_occlusion_range_and_lane_coverage():
     returns = Radar(cfg, seed=1).scan(s, lane, speed, np.array([0]))
     seen = dict(zip(returns.target.tolist(), returns.sensor.tolist()))
     # 2 is occluded by 1; 5 is two lanes away; 7, exactly beside the ego, is seen by the rear sensor
-    assert seen == {1: SENSOR_FRONT, 3: SENSOR_REAR, 4: SENSOR_FRONT, 6: SENSOR_FRONT, 7: SENSOR_REAR}
+    assert seen == {1: Sensor.FRONT, 3: Sensor.REAR, 4: Sensor.FRONT, 6: Sensor.FRONT, 7: Sensor.REAR}
     assert returns.distance[returns.target.tolist().index(7)] == 0.0
 
 

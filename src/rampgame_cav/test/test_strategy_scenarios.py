@@ -178,7 +178,8 @@ def test_a_stand_off_at_the_end_of_the_zone_resolves_with_the_mainline_vehicle_f
     ramp = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 87.0, 0.0, 0.0, 5.0)
     main = EgoState("ramp.2", Origin.RAMP, 0, 79.0, 0.0, 0.0, 5.0)
     ramp_game = GameTheoryStrategy().decide(Observation(0, ramp, (Detection("ramp.2", 0, -8.0, 0.0, 5.0),))).games
-    main_game = GameTheoryStrategy().decide(Observation(0, main, (Detection("ramp.1", LANE_RAMP, 8.0, 0.0, 5.0),))).games
+    ramp_track = (Detection("ramp.1", LANE_RAMP, 8.0, 0.0, 5.0),)
+    main_game = GameTheoryStrategy().decide(Observation(0, main, ramp_track)).games
     assert ramp_game[0].ego_cost_lead == UNREACHABLE_COST and ramp_game[0].role == Role.FOLLOWER
     assert main_game[0].ego_cost_follow == UNREACHABLE_COST and main_game[0].role == Role.LEADER
     # 20 m further back the order is still open: both actions have ordinary costs

@@ -13,7 +13,8 @@ from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_accel
 from rampgame_cav.strategy.costs import cost_mainline, cost_ramp, mobility, predicted, risk_1, risk_d2e, ttc_predict
 from rampgame_cav.strategy.game import cost_table, solve_cooperative, solve_non_cooperative
 from rampgame_cav.strategy.lanes import can_stop_behind, is_lane_change_safe
-from rampgame_cav.strategy.model import LANE_RAMP, Detection, EgoState, Origin, Role
+from rampgame_cav.strategy.model import Detection, EgoState
+from rampgame_wire.enums import LANE_RAMP, Origin, Role
 
 CFG = StrategyConfig()  # k = 0.5, gamma = 2.5, t_g = 1 s, min gap 5 m, t_h = 3 s, horizon 1 s
 

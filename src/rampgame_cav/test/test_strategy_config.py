@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
@@ -52,6 +53,5 @@ def test_unreadable_and_malformed_yaml(tmp_path):
 
 
 def test_shipped_config_file_loads():
-    from conftest import REPO
-    cfg = StrategyConfig.from_yaml(REPO / "src" / "rampgame_cav" / "config" / "strategy.yaml")
+    cfg = StrategyConfig.from_yaml(Path(__file__).resolve().parents[1] / "config" / "strategy.yaml")
     assert cfg == StrategyConfig()
