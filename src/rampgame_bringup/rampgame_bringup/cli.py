@@ -14,6 +14,7 @@ from pathlib import Path
 
 from rampgame_bringup.runner import GRAPHS, MODES, RunSpec, run_direct_mode, run_ros_mode
 
+
 def launch_script() -> Path:
     """scripts/launch.sh of the checkout: RAMPGAME_REPO (scripts/env.sh, the Docker image) if set, else the
     checkout this module lives in (the workspace is built with --symlink-install)."""
@@ -121,7 +122,7 @@ def _sweep(args: argparse.Namespace) -> int:
     extra += ["--strategy", args.strategy, "--fleets", str(args.fleets), "--graph", args.graph,
               *["--markers"] * args.markers]
     spec = SweepSpec(args.demands, args.penetrations, args.seeds, args.out, args.jobs, args.mode, args.duration,
-                     args.force, tuple(extra))
+                     args.force, tuple(extra), args.cluster)
     rows = run_sweep(spec)
     report = write_report(args.out)
     print(report.read_text())
@@ -217,6 +218,10 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--seeds", type=_ints, default=(1,),
                        help="comma-separated seeds; several give mean and 95 %% CI per cell (default 1)")
     sweep.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel runs (default: cores)")
+    sweep.add_argument("--cluster", metavar="ADDRESS", default=None,
+                       help="run each cell as a task on the Dask scheduler at ADDRESS (e.g. tcp://host:8786); its "
+                            "workers run in a sourced workspace and see --out at the same path (docs/cluster.md); "
+                            "--jobs is then unused (default: local processes)")
     sweep.add_argument("--force", action="store_true", help="re-run finished runs")
     sweep.add_argument("--out", type=Path, required=True,
                        help="output folder: runs/, results.csv, report.md, figures; finished runs are kept")

@@ -1,13 +1,17 @@
 """The paper's grid: every (demand, penetration, seed) as its own ``rampgame run`` process.
 
-Runs go in parallel (``jobs``), each ROS run on a DDS domain of its own; a run that fails is
-reported with its log and the sweep goes on; a run whose metrics.json exists is skipped
-unless ``force``. Results land in ``out/results.csv``, one row per run.
+Runs go in parallel (``jobs`` local processes, or the workers of a Dask distributed scheduler
+with ``cluster``), each ROS run on a DDS domain of its own; a run that fails is reported with
+its log and the sweep goes on; a run whose metrics.json exists is skipped unless ``force``.
+Results land in ``out/results.csv``, one row per run. On a cluster every worker runs in a
+sourced workspace of the same checkout and sees ``out`` at the same path (a shared folder):
+see docs/cluster.md.
 """
 
 from __future__ import annotations
 
 import csv
+import dataclasses
 import itertools
 import json
 import os
@@ -15,6 +19,7 @@ import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
@@ -25,10 +30,12 @@ CSV_COLUMNS = [
     "mainline_fuel_g_per_mile_hbefa", "ramp_travel_time_s", "mainline_travel_time_s",
     "ramp_tripinfo_avg_speed_mps", "mainline_tripinfo_avg_speed_mps", "ramp_stops_per_vehicle",
     "mainline_stops_per_vehicle", "merged", "merged_within_zone", "min_ttc_s", "collisions", "cav_collisions",
-    "teleports", "cav_teleports", "emergency_brakes", "cav_emergency_brakes", "clamped_commands", "vehicles_inserted", "vehicles_arrived", "fallback_steps",
+    "teleports", "cav_teleports", "emergency_brakes", "cav_emergency_brakes", "clamped_commands", "vehicles_inserted",
+    "vehicles_arrived", "fallback_steps",
     "rejected_commands", "uncommanded_lane_changes", "max_zone_end_wait_s", "humans_yield_to_cavs", "sim_time_s",
     "wall_time_s", "mode", "run_dir",
 ]
+CLUSTER_CONNECT_TIMEOUT_S = 10  # s to reach the scheduler
 
 
 @dataclass(frozen=True)
@@ -44,6 +51,7 @@ class SweepSpec:
     duration: float = 1800.0
     force: bool = False
     extra_args: tuple[str, ...] = ()
+    cluster: str | None = None  # address of a Dask scheduler (tcp://host:port); None: local processes
 
     def cells(self) -> list[tuple[float, float, int]]:
         """Every run of the grid, slowest (congested, many CAVs) first for a better ETA."""
@@ -116,10 +124,21 @@ def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
     cells = spec.cells()
     spec.out.mkdir(parents=True, exist_ok=True)
     rows, start = [], time.monotonic()
+    if spec.cluster:
+        _run_on_cluster(spec, cells, rows, start, progress)
+    else:
+        _run_locally(spec, cells, rows, start, progress)
+    rows.sort(key=lambda r: (r["demand"], r["penetration"], r["seed"]))
+    write_csv(spec.out / "results.csv", rows)
+    (spec.out / "sweep_wall_time_s.txt").write_text(f"{time.monotonic() - start:.1f}\n")
+    return rows
+
+
+def _run_locally(spec: SweepSpec, cells: list, rows: list[dict], start: float, progress) -> None:
     with ThreadPoolExecutor(max_workers=spec.jobs) as pool:
-        futures = {pool.submit(_one, spec, cell): cell for cell in cells}
+        futures = [pool.submit(_one, spec, cell) for cell in cells]
         try:
-            _collect(futures, rows, len(cells), start, progress)
+            _collect(as_completed(futures), rows, len(cells), start, progress)
         except KeyboardInterrupt:  # Ctrl-C, SIGTERM, SIGHUP: no new run starts, the running ones are stopped
             pool.shutdown(wait=False, cancel_futures=True)
             for process in list(_RUNNING):
@@ -127,15 +146,31 @@ def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
             for process in list(_RUNNING):
                 process.wait()
             raise
-    rows.sort(key=lambda r: (r["demand"], r["penetration"], r["seed"]))
-    write_csv(spec.out / "results.csv", rows)
-    (spec.out / "sweep_wall_time_s.txt").write_text(f"{time.monotonic() - start:.1f}\n")
-    return rows
 
 
-def _collect(futures: dict, rows: list[dict], total: int, start: float, progress) -> None:
+def _run_on_cluster(spec: SweepSpec, cells: list, rows: list[dict], start: float, progress) -> None:
+    """Each run a task on the scheduler's workers (``out`` made absolute: the workers' cwd is not ours)."""
+    from distributed import Client, as_completed as completed_on_cluster
+
+    spec = dataclasses.replace(spec, out=spec.out.resolve())
+    try:
+        client = Client(spec.cluster, timeout=CLUSTER_CONNECT_TIMEOUT_S)
+    except (OSError, TimeoutError) as error:
+        raise ValueError(f"no Dask scheduler reachable at {spec.cluster}: {error}") from error
+    with client:
+        print(f"cluster {spec.cluster}: {len(client.scheduler_info()['workers'])} workers", file=progress, flush=True)
+        futures = [client.submit(_one, spec, cell, key=f"rampgame-run-{run_dir(spec.out, *cell).name}", pure=False)
+                   for cell in cells]
+        try:
+            _collect(completed_on_cluster(futures), rows, len(cells), start, progress)
+        except KeyboardInterrupt:  # the runs not started are cancelled; running ones finish on their workers
+            client.cancel(futures)
+            raise
+
+
+def _collect(completed: Iterable, rows: list[dict], total: int, start: float, progress) -> None:
     """Gather finished runs into ``rows`` as they complete, with a progress line each."""
-    for done, future in enumerate(as_completed(futures), start=1):
+    for done, future in enumerate(completed, start=1):
         row = future.result()
         rows.append(row)
         elapsed = time.monotonic() - start
