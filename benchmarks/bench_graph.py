@@ -16,7 +16,7 @@ import tempfile
 from pathlib import Path
 
 from rampgame_bringup.cli import launch_script
-from rampgame_bringup.runner import RunSpec, run_direct_mode, run_ros_mode
+from rampgame_bringup.runner import RunConfig, run_direct_mode, run_ros_mode
 
 MODES = {"direct": ("direct", "processes"), "composed": ("ros", "composed"), "processes": ("ros", "processes")}
 
@@ -33,10 +33,10 @@ def main() -> None:
     with tempfile.TemporaryDirectory() as work:
         for name, (mode, graph) in MODES.items():
             out = Path(work) / name
-            spec = RunSpec(demand=args.demand, penetration=args.penetration, seed=1, out=out,
-                           duration=args.duration, mode=mode, graph=graph, fleets=args.fleets,
-                           bag=out.with_suffix(".bag") if args.bag and mode == "ros" else None)
-            metrics = run_direct_mode(spec) if mode == "direct" else run_ros_mode(spec, launch_script())
+            bag = out.with_suffix(".bag") if args.bag and mode == "ros" else None
+            config = RunConfig.cell(args.demand, args.penetration, 1, out, args.duration, mode=mode, graph=graph,
+                                    fleets=args.fleets, bag=bag)
+            metrics = run_direct_mode(config) if mode == "direct" else run_ros_mode(config, launch_script())
             results[name] = (metrics["sim_time_s"], metrics["wall_time_s"], round(metrics["sim_time_s"] / 0.02))
     direct_wall = results["direct"][1]
     print(f"{'mode':>9} {'sim s':>8} {'wall s':>8} {'steps/s':>9} {'x real time':>12} {'wall / direct':>14}")

@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from rampgame_bringup.runner import RunSpec, ros_parameter_file, run_direct_mode
+from rampgame_bringup.runner import RunConfig, ros_parameter_file, run_direct_mode
 from ros_helpers import installed_executable as executable
 
 SUBNET = "10.231.{}.{}"  # a private /24 of the test's own making, inside the namespaces only
@@ -70,8 +70,8 @@ def _trips(path: Path) -> list[dict]:
 @pytest.mark.slow
 def test_bridge_and_fleet_in_two_namespaces_match_one_host(two_hosts, tmp_path):
     (host_a, host_b), (dev_a, dev_b) = two_hosts
-    spec = RunSpec(demand=3400.0, penetration=0.7, seed=2, out=tmp_path / "dds", duration=40.0)
-    params = ros_parameter_file(spec, tmp_path / "graph_params.yaml")
+    config = RunConfig.cell(3400.0, 0.7, 2, tmp_path / "dds", duration=40.0)
+    params = ros_parameter_file(config, tmp_path / "graph_params.yaml")
     env = {**os.environ, "ROS_DOMAIN_ID": "7", "FASTDDS_BUILTIN_TRANSPORTS": "UDPv4"}
     with open(tmp_path / "fleet.log", "w") as fleet_log, open(tmp_path / "bridge.log", "w") as bridge_log:
         fleet = subprocess.Popen(["ip", "netns", "exec", host_b, executable("rampgame_cav", "cav_fleet"),
@@ -92,8 +92,7 @@ def test_bridge_and_fleet_in_two_namespaces_match_one_host(two_hosts, tmp_path):
     # the commands did cross the link: megabytes of states and radar one way, commands the other
     assert _received_bytes(host_b, dev_b) > 1_000_000 and _received_bytes(host_a, dev_a) > 100_000
     across = json.loads((tmp_path / "dds" / "sumo" / "bridge_summary.json").read_text())
-    run_direct_mode(RunSpec(demand=3400.0, penetration=0.7, seed=2, out=tmp_path / "direct", duration=40.0,
-                            mode="direct"))
+    run_direct_mode(RunConfig.cell(3400.0, 0.7, 2, tmp_path / "direct", duration=40.0, mode="direct"))
     one_host = json.loads((tmp_path / "direct" / "metrics.json").read_text())
     for name in ("collisions", "teleports", "fallback_steps", "rejected_commands", "clamped_commands",
                  "emergency_brakes"):

@@ -22,11 +22,11 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from rampgame_bringup.analysis import metrics_from_bag
-from rampgame_bringup.runner import RunSpec, ros_parameter_file
+from rampgame_bringup.runner import RunConfig, ros_parameter_file
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import installed_executable as executable, spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
-from sumo_bridge.config_tree import flatten
+from rampgame_wire.config import flatten
 from rampgame_wire.protocol import STEP_QOS, TOPIC_RUN_STATUS, TOPIC_STEP
 from sumo_bridge.scenario import ScenarioConfig
 
@@ -178,8 +178,7 @@ def test_stalled_agent_only_its_vehicle_falls_back(ros_context, tmp_path):
 
 
 def _graph_params(tmp_path: Path) -> Path:
-    spec = RunSpec(demand=3400.0, penetration=1.0, seed=1, out=tmp_path, duration=300.0)
-    return ros_parameter_file(spec, tmp_path / "graph_params.yaml")
+    return ros_parameter_file(RunConfig.cell(3400.0, 1.0, 1, tmp_path, duration=300.0), tmp_path / "graph_params.yaml")
 
 
 def test_fleet_exits_with_a_clear_message_when_the_bridge_dies(watch, tmp_path):

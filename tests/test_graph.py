@@ -27,7 +27,7 @@ from sumo_bridge.scenario import ScenarioConfig
 
 
 def _params(scenario: ScenarioConfig, out) -> list[Parameter]:
-    from sumo_bridge.config_tree import flatten
+    from rampgame_wire.config import flatten
     values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
     values.update({"output_dir": str(out), "startup_timeout": 10.0})
     return [Parameter(k, value=v) for k, v in values.items()]

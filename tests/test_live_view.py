@@ -23,7 +23,7 @@ from rampgame_bringup.recorder_node import RecorderNode
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
-from sumo_bridge.config_tree import flatten
+from rampgame_wire.config import flatten
 from rampgame_wire.protocol import TOPIC_MARKERS
 from sumo_bridge.scenario import ScenarioConfig
 

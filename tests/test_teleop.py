@@ -18,7 +18,7 @@ from rampgame_cav.fleet_node import CavFleetNode
 from rampgame_wire.enums import Origin
 from ros_helpers import installed_executable, spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
-from sumo_bridge.config_tree import flatten
+from rampgame_wire.config import flatten
 from sumo_bridge.demand import departures
 from rampgame_wire.protocol import STEP_QOS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES
 from sumo_bridge.scenario import ScenarioConfig

@@ -10,9 +10,15 @@ import argparse
 import os
 import signal
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
 
-from rampgame_bringup.runner import GRAPHS, MODES, RunSpec, run_direct_mode, run_ros_mode
+from rampgame_bringup.runner import GRAPHS, MODES, RunConfig, run_direct_mode, run_ros_mode
+from rampgame_cav.strategy import StrategyConfig
+from sumo_bridge.scenario import ScenarioConfig
+
+T = TypeVar("T")
 
 
 def launch_script() -> Path:
@@ -53,26 +59,33 @@ def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
                         "/game_markers (recorded in the bag)")
 
 
-def _spec_from(args: argparse.Namespace, demand: float, penetration: float, seed: int, out: Path) -> RunSpec:
-    return RunSpec(demand=demand, penetration=penetration, seed=seed, out=out, duration=args.duration,
-                   mode=args.mode, config=args.config, strategy=args.strategy,
-                   strategy_config=args.strategy_config, bag=getattr(args, "bag", None), fleets=args.fleets,
-                   graph=args.graph,
-                   markers=args.markers, dashboard=getattr(args, "dashboard", False))
+def _config_from(args: argparse.Namespace, demand: float, penetration: float, seed: int, out: Path) -> RunConfig:
+    """The run the options describe: the scenario and strategy files read once, this cell's values applied."""
+    scenario = ScenarioConfig.from_yaml(args.config) if args.config else None
+    strategy = StrategyConfig.from_yaml(args.strategy_config) if args.strategy_config else StrategyConfig()
+    return RunConfig.cell(demand, penetration, seed, out, args.duration, scenario, strategy=strategy,
+                          strategy_name=args.strategy, mode=args.mode, bag=getattr(args, "bag", None),
+                          fleets=args.fleets, graph=args.graph, markers=args.markers,
+                          dashboard=getattr(args, "dashboard", False))
 
 
 def _run(args: argparse.Namespace) -> int:
-    spec = _spec_from(args, args.demand, args.penetration, args.seed, args.out)
-    spec.validate()  # before anything is written
-    launcher = launch_script() if spec.mode == "ros" else None
+    config = _config_from(args, args.demand, args.penetration, args.seed, args.out)
+    config.validate()  # before anything is written
+    return execute_run(config)
+
+
+def execute_run(config: RunConfig) -> int:
+    """Run a validated configuration and say how it went: exit code 0, or 1 with ``out/FAILED`` naming why."""
+    launcher = launch_script() if config.mode == "ros" else None
     try:
-        metrics = run_direct_mode(spec) if launcher is None else run_ros_mode(spec, launcher)
+        metrics = run_direct_mode(config) if launcher is None else run_ros_mode(config, launcher)
     except (RuntimeError, ValueError, OSError) as error:
-        return _run_failed(spec.out, error)
-    (spec.out / "FAILED").unlink(missing_ok=True)  # left by an earlier attempt
+        return _run_failed(config.out, error)
+    (config.out / "FAILED").unlink(missing_ok=True)  # left by an earlier attempt
     print(f"ramp {metrics['ramp']['avg_speed_mps']:.2f} m/s, mainline {metrics['mainline']['avg_speed_mps']:.2f} m/s, "
           f"collisions {metrics['collisions']}, sim {metrics['sim_time_s']:.0f} s in {metrics['wall_time_s']:.0f} s "
-          f"-> {args.out / 'metrics.json'}")
+          f"-> {config.out / 'metrics.json'}", flush=True)
     return 0
 
 
@@ -108,21 +121,14 @@ def _sweep(args: argparse.Namespace) -> int:
     from rampgame_bringup.report import write_report
     from rampgame_bringup.sweep import SweepSpec, run_sweep
 
+    base = _config_from(args, args.demands[0] if args.demands else 1400.0, 0.0, 1, args.out)
     for demand in args.demands:
-        _spec_from(args, demand, 0.0, 1, args.out).validate()
+        base.for_cell(demand, 0.0, 1, args.out).validate()
     for penetration in args.penetrations:
-        _spec_from(args, args.demands[0] if args.demands else 1400.0, penetration, 1, args.out).validate()
+        base.for_cell(base.scenario.demand.flow_veh_per_h, penetration, 1, args.out).validate()
     if args.jobs < 1:
         raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
-    extra = []
-    if args.config:
-        extra += ["--config", str(args.config)]
-    if args.strategy_config:
-        extra += ["--strategy-config", str(args.strategy_config)]
-    extra += ["--strategy", args.strategy, "--fleets", str(args.fleets), "--graph", args.graph,
-              *["--markers"] * args.markers]
-    spec = SweepSpec(args.demands, args.penetrations, args.seeds, args.out, args.jobs, args.mode, args.duration,
-                     args.force, tuple(extra), args.cluster)
+    spec = SweepSpec(base, args.demands, args.penetrations, args.seeds, args.out, args.jobs, args.force, args.cluster)
     rows = run_sweep(spec)
     report = write_report(args.out)
     print(report.read_text())
@@ -165,9 +171,9 @@ def _analyze(args: argparse.Namespace) -> int:
 def _drive(args: argparse.Namespace) -> int:
     from rampgame_bringup.drive import run_drive
 
-    spec = RunSpec(demand=args.demand, penetration=args.penetration, seed=args.seed, out=args.out,
-                   duration=args.duration, mode="ros", config=args.config, dashboard=False)
-    metrics = run_drive(spec, launch_script(), executable("rampgame_bringup", "teleop"), args.vehicle,
+    scenario = ScenarioConfig.from_yaml(args.config) if args.config else None
+    config = RunConfig.cell(args.demand, args.penetration, args.seed, args.out, args.duration, scenario)
+    metrics = run_drive(config, launch_script(), executable("rampgame_bringup", "teleop"), args.vehicle,
                         gui=not args.no_gui)
     if metrics is None:
         return 130
@@ -272,11 +278,16 @@ def _interrupt(signum, frame) -> None:
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``rampgame`` console script."""
     args = build_parser().parse_args(argv)
+    return guarded(args.handler, args)
+
+
+def guarded(command: Callable[[T], int], argument: T) -> int:
+    """``command(argument)``'s exit code; bad input is 2 with its message, an interruption 130."""
     # a closed terminal or a kill ends a ROS run like Ctrl-C does: the graph is stopped, not left behind
     for signum in (signal.SIGTERM, signal.SIGHUP):
         signal.signal(signum, _interrupt)
     try:
-        return args.handler(args)
+        return command(argument)
     except ValueError as error:
         print(f"rampgame: {error}", file=sys.stderr)
         return 2

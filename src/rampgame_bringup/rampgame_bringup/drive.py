@@ -9,16 +9,13 @@ it and counts its driven steps, and the bag holds its states and every /driver_i
 from __future__ import annotations
 
 import dataclasses
-import json
 import os
 import shutil
 import subprocess
 import time
 from pathlib import Path
 
-import yaml
-
-from rampgame_bringup.runner import RunSpec, reserved_domain, ros_metrics, start_graph, stop_graph
+from rampgame_bringup.runner import RunConfig, reserved_domain, ros_metrics, start_graph, stop_graph
 from rampgame_wire.enums import Origin
 from sumo_bridge.demand import departures
 from sumo_bridge.scenario import ScenarioConfig
@@ -33,34 +30,32 @@ def pick_vehicle(scenario: ScenarioConfig, not_before: float = 8.0) -> str:
     raise ValueError(f"no legacy ramp vehicle departs after {not_before} s: lower --penetration or raise --duration")
 
 
-def drive_spec(spec: RunSpec, vehicle: str | None, gui: bool) -> tuple[RunSpec, str]:
+def drive_config(config: RunConfig, vehicle: str | None, gui: bool) -> tuple[RunConfig, str]:
     """The run with the bridge in real time (and sumo-gui), the person's vehicle named, markers and a bag."""
     if gui and not os.environ.get("DISPLAY"):
         raise ValueError("sumo-gui needs a display (DISPLAY is not set): use --no-gui to drive without it")
-    scenario = spec.scenario()
-    vehicle = vehicle or pick_vehicle(scenario)
-    scenario = scenario.replace("bridge", realtime=True, gui=gui, human_vehicle=vehicle)
-    spec.out.mkdir(parents=True, exist_ok=True)
-    config = spec.out / "drive_scenario.yaml"
-    config.write_text(yaml.safe_dump(json.loads(json.dumps(scenario.as_dict())), sort_keys=True))
-    bag = spec.bag or spec.out / "bag"
+    vehicle = vehicle or pick_vehicle(config.scenario)
+    scenario = config.scenario.replace("bridge", realtime=True, gui=gui, human_vehicle=vehicle)
+    config.out.mkdir(parents=True, exist_ok=True)
+    bag = config.bag or config.out / "bag"
     if bag.exists():
         shutil.rmtree(bag)
-    driven = dataclasses.replace(spec, config=config, bag=bag, markers=True, mode="ros")
+    driven = dataclasses.replace(config, scenario=scenario, bag=bag, markers=True, mode="ros")
     driven.validate()
     return driven, vehicle
 
 
-def run_drive(spec: RunSpec, launch_script: Path, teleop: list[str], vehicle: str | None, gui: bool) -> dict | None:
+def run_drive(config: RunConfig, launch_script: Path, teleop: list[str], vehicle: str | None,
+              gui: bool) -> dict | None:
     """Run the graph, let the person drive from this terminal; metrics when the run ends, None if they quit."""
-    spec, vehicle = drive_spec(spec, vehicle, gui)
-    print(f"you drive {vehicle} (a ramp vehicle); the run starts when everything is up. Output: {spec.out}")
+    config, vehicle = drive_config(config, vehicle, gui)
+    print(f"you drive {vehicle} (a ramp vehicle); the run starts when everything is up. Output: {config.out}")
     start = time.monotonic()
-    with reserved_domain(spec) as domain, open(spec.out / "graph.log", "w") as log:
-        spec = dataclasses.replace(spec, domain_id=domain)
+    with reserved_domain(config) as domain, open(config.out / "graph.log", "w") as log:
+        config = dataclasses.replace(config, domain_id=domain)
         env = {**os.environ, "ROS_DOMAIN_ID": str(domain)}
-        graph = start_graph(spec, launch_script, log)
-        print(f"the graph is on ROS_DOMAIN_ID={spec.domain_id} (export it for RViz or ros2 topic echo)")
+        graph = start_graph(config, launch_script, log)
+        print(f"the graph is on ROS_DOMAIN_ID={config.domain_id} (export it for RViz or ros2 topic echo)")
         try:
             finished = subprocess.run([*teleop, "--ros-args", "-p", f"vehicle_id:={vehicle}"], env=env,
                                       check=False).returncode == 0
@@ -71,4 +66,4 @@ def run_drive(spec: RunSpec, launch_script: Path, teleop: list[str], vehicle: st
             stop_graph(graph)
             return None
         code = graph.wait(timeout=120)
-    return ros_metrics(spec, code, time.monotonic() - start)
+    return ros_metrics(config, code, time.monotonic() - start)

@@ -22,11 +22,11 @@ from pathlib import Path
 import yaml
 
 from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_cav.strategy import StrategyConfig, strategy_factory
+from rampgame_wire.config import flatten
+from sumo_bridge.core import BridgeCore
 from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, MetricsCollector, tripinfo_summary
 from sumo_bridge.moves import MovesModel
-from rampgame_cav.strategy import StrategyConfig, strategy_factory
-from sumo_bridge.core import BridgeCore
-from sumo_bridge.config_tree import flatten
 from sumo_bridge.demand import departures, with_human_driver
 from sumo_bridge.frame import build_frame
 from sumo_bridge.scenario import ScenarioConfig
@@ -38,44 +38,44 @@ AUTO_DOMAINS = (1, 100)  # [from, to): a run without ROS_DOMAIN_ID gets a random
 
 
 @dataclass(frozen=True)
-class RunSpec:
-    """One run of the experiment."""
+class RunConfig:
+    """One run of the experiment as values: its scenario, its strategy and how to run them.
 
-    demand: float
-    penetration: float
-    seed: int
+    Built once from the command line (files loaded, options applied) and passed as is from the
+    CLI to the runner, the sweep (one per cell, :meth:`for_cell`) and ``drive``; the ROS graph
+    gets it as its parameter file (:func:`ros_parameter_file`)."""
+
+    scenario: ScenarioConfig
     out: Path
-    duration: float = 1800.0
+    strategy: StrategyConfig = dataclasses.field(default_factory=StrategyConfig)
+    strategy_name: str = "game_theory"
     mode: str = "ros"
-    config: Path | None = None
-    strategy: str = "game_theory"
-    strategy_config: Path | None = None
-    bag: Path | None = None
-    fleets: int = 1
     graph: str = "processes"
+    fleets: int = 1
+    bag: Path | None = None
     domain_id: int | None = None
     markers: bool = False       # ros mode: publish /game_markers (and record them in the bag)
     dashboard: bool = False     # ros mode: the live dashboard line on the terminal
 
-    def scenario(self) -> ScenarioConfig:
-        """The scenario: the YAML file (or the defaults) with this run's demand, CAV share and seed."""
-        base = ScenarioConfig.from_yaml(self.config) if self.config else ScenarioConfig()
-        return base.replace("demand", flow_veh_per_h=float(self.demand), penetration=float(self.penetration),
-                            seed=int(self.seed), duration=float(self.duration))
+    @classmethod
+    def cell(cls, demand: float, penetration: float, seed: int, out: Path, duration: float = 1800.0,
+             scenario: ScenarioConfig | None = None, **options) -> "RunConfig":
+        """A run of one cell of the grid: ``scenario`` (default: the calibrated one) with this demand, CAV
+        share, seed and demand window."""
+        return cls(_with_cell(scenario or ScenarioConfig(), demand, penetration, seed, duration), out, **options)
 
-    def strategy_parameters(self) -> StrategyConfig:
-        """The strategy's parameters (YAML file or defaults)."""
-        return StrategyConfig.from_yaml(self.strategy_config) if self.strategy_config else StrategyConfig()
+    def for_cell(self, demand: float, penetration: float, seed: int, out: Path) -> "RunConfig":
+        """The same run at another cell of the grid, into ``out``."""
+        scenario = _with_cell(self.scenario, demand, penetration, seed, self.scenario.demand.duration)
+        return dataclasses.replace(self, scenario=scenario, out=out)
 
     def validate(self) -> None:
         """Check every input before anything is written; ``ValueError`` names the offending one."""
-        scenario = self.scenario()
-        source = scenario.network
+        source = self.scenario.network
         lanes = build_frame(Path(source.net_file), source.routes()).mainline_lanes if source.net_file \
             else source.geometry.mainline_lanes
-        with_human_driver(departures(scenario.demand, lanes), scenario.bridge.human_vehicle)
-        self.strategy_parameters()
-        strategy_factory(self.strategy)
+        with_human_driver(departures(self.scenario.demand, lanes), self.scenario.bridge.human_vehicle)
+        strategy_factory(self.strategy_name)
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
         if (self.markers or self.dashboard) and self.mode != "ros":
@@ -95,6 +95,12 @@ class RunSpec:
                 raise ValueError(f"--bag {self.bag}: its folder {self.bag.parent} is missing or not writable")
 
 
+def _with_cell(scenario: ScenarioConfig, demand: float, penetration: float, seed: int,
+               duration: float) -> ScenarioConfig:
+    return scenario.replace("demand", flow_veh_per_h=float(demand), penetration=float(penetration), seed=int(seed),
+                            duration=float(duration))
+
+
 def software_versions() -> dict[str, str]:
     """Versions that results depend on."""
     names = ("ros-jazzy-rclpy", "libsumo", "numpy", "rosbags")
@@ -104,10 +110,11 @@ def software_versions() -> dict[str, str]:
     return versions
 
 
-def assemble_metrics(spec: RunSpec, scenario: ScenarioConfig, collected: dict, bridge_summary: dict,
-                     tripinfo: Path, origin_of, wall_time: float) -> dict:
+def assemble_metrics(config: RunConfig, collected: dict, bridge_summary: dict, tripinfo: Path, origin_of,
+                     wall_time: float) -> dict:
     """The metrics.json document of a run."""
     trips = tripinfo_summary(tripinfo, origin_of)
+    scenario, demand = config.scenario, config.scenario.demand
     out: dict = {}
     for name in ("ramp", "mainline"):
         c, t = collected[name], trips[name]
@@ -136,13 +143,13 @@ def assemble_metrics(spec: RunSpec, scenario: ScenarioConfig, collected: dict, b
         "truncated": bridge_summary["truncated"],
         "sim_time_s": bridge_summary["sim_time_s"],
         "wall_time_s": wall_time,
-        "mode": spec.mode,
-        "seed": spec.seed,
-        "demand_veh_per_h": spec.demand,
-        "penetration": spec.penetration,
-        "strategy": spec.strategy,
+        "mode": config.mode,
+        "seed": demand.seed,
+        "demand_veh_per_h": demand.flow_veh_per_h,
+        "penetration": demand.penetration,
+        "strategy": config.strategy_name,
         "scenario": scenario.as_dict(),
-        "strategy_parameters": spec.strategy_parameters().as_dict(),
+        "strategy_parameters": config.strategy.as_dict(),
         "software": software_versions(),
     })
     return out
@@ -163,49 +170,49 @@ def write_json(path: Path, document: dict) -> None:
     tmp.replace(path)
 
 
-def run_direct_mode(spec: RunSpec) -> dict:
+def run_direct_mode(config: RunConfig) -> dict:
     """Bridge core and agents in this process."""
-    scenario = spec.scenario()
-    spec.out.mkdir(parents=True, exist_ok=True)
+    scenario = config.scenario
+    config.out.mkdir(parents=True, exist_ok=True)
     start = time.monotonic()
-    core = BridgeCore(scenario, spec.out / "sumo")
+    core = BridgeCore(scenario, config.out / "sumo")
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
     try:
-        run_direct(core, DirectAgents(core, spec.strategy, spec.strategy_parameters()), collector.observe_data)
+        run_direct(core, DirectAgents(core, config.strategy_name, config.strategy), collector.observe_data)
     finally:
         core.close()
     summary = {"steps": core.current.step, "sim_time_s": core.current.time, "truncated": core.truncated,
                **vars(core.counters)}
     collected = collector.result(MovesModel.load())
-    collector.write_trajectories(spec.out / TRAJECTORIES_FILE)
-    metrics = assemble_metrics(spec, scenario, collected, summary, core.tripinfo_file,
+    collector.write_trajectories(config.out / TRAJECTORIES_FILE)
+    metrics = assemble_metrics(config, collected, summary, core.tripinfo_file,
                                lambda v: 1 if core.is_ramp_vehicle(v) else 0, time.monotonic() - start)
-    write_json(spec.out / "metrics.json", metrics)
+    write_json(config.out / "metrics.json", metrics)
     return metrics
 
 
-def ros_parameter_file(spec: RunSpec, path: Path) -> Path:
-    """The ROS 2 parameter file of the graph: scenario.* for the bridge, strategy for the fleets."""
-    scenario = flatten(spec.scenario())
+def ros_parameter_file(config: RunConfig, path: Path) -> Path:
+    """The ROS 2 parameter file of the graph: scenario.* for the bridge, strategy.* and the strategy's name
+    for the fleets."""
     doc = {"/**": {"ros__parameters": {
-        **{f"scenario.{k}": v for k, v in scenario.items()},
-        "output_dir": str(spec.out / "sumo"),
-        "agent_hosts": spec.fleets if spec.penetration > 0 else 0,
-        "strategy": spec.strategy,
-        "strategy_file": str(spec.strategy_config or ""),
-        "partition_count": spec.fleets,
+        **{f"scenario.{k}": v for k, v in flatten(config.scenario).items()},
+        **{f"strategy.{k}": v for k, v in flatten(config.strategy).items()},
+        "output_dir": str(config.out / "sumo"),
+        "agent_hosts": config.fleets if config.scenario.demand.penetration > 0 else 0,
+        "strategy_name": config.strategy_name,
+        "partition_count": config.fleets,
     }}}
     path.write_text(yaml.safe_dump(doc, sort_keys=True))
     return path
 
 
 @contextmanager
-def reserved_domain(spec: RunSpec) -> Iterator[int]:
-    """The run's DDS domain, held while the context lasts: ``spec.domain_id``, else ROS_DOMAIN_ID, else one
+def reserved_domain(config: RunConfig) -> Iterator[int]:
+    """The run's DDS domain, held while the context lasts: ``config.domain_id``, else ROS_DOMAIN_ID, else one
     of AUTO_DOMAINS that no other run on this machine holds (a lock file each). Two runs on one domain
     would mix their topics."""
-    if spec.domain_id is not None:
-        yield spec.domain_id
+    if config.domain_id is not None:
+        yield config.domain_id
         return
     if os.environ.get("ROS_DOMAIN_ID"):
         yield int(os.environ["ROS_DOMAIN_ID"])
@@ -224,24 +231,24 @@ def reserved_domain(spec: RunSpec) -> Iterator[int]:
     raise RuntimeError(f"every automatic DDS domain {AUTO_DOMAINS} is held by another run: set ROS_DOMAIN_ID")
 
 
-def start_graph(spec: RunSpec, launch_script: Path, log) -> subprocess.Popen:
+def start_graph(config: RunConfig, launch_script: Path, log) -> subprocess.Popen:
     """Start the graph through scripts/launch.sh in a session of its own; its output goes to ``log``.
 
-    Its DDS domain is ``spec.domain_id`` (see :func:`reserved_domain`), else the caller's; named in the log."""
-    spec.out.mkdir(parents=True, exist_ok=True)
-    params = ros_parameter_file(spec, spec.out / "graph_params.yaml")
-    command = [str(launch_script), "--params", str(params), "--out", str(spec.out), "--graph", spec.graph,
-               "--fleets", str(spec.fleets)]
-    if spec.bag:
-        command += ["--bag", str(spec.bag)]
-    command += ["--markers"] * spec.markers + ["--dashboard"] * spec.dashboard
+    Its DDS domain is ``config.domain_id`` (see :func:`reserved_domain`), else the caller's; named in the log."""
+    config.out.mkdir(parents=True, exist_ok=True)
+    params = ros_parameter_file(config, config.out / "graph_params.yaml")
+    command = [str(launch_script), "--params", str(params), "--out", str(config.out), "--graph", config.graph,
+               "--fleets", str(config.fleets)]
+    if config.bag:
+        command += ["--bag", str(config.bag)]
+    command += ["--markers"] * config.markers + ["--dashboard"] * config.dashboard
     env = dict(os.environ)
-    if spec.domain_id is not None:
-        env["ROS_DOMAIN_ID"] = str(spec.domain_id)
+    if config.domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(config.domain_id)
     log.write(f"[rampgame] graph on ROS_DOMAIN_ID={env.get('ROS_DOMAIN_ID', 0)}\n")
     log.flush()
     # with the dashboard, the graph's standard error (the dashboard's line) stays on the terminal
-    return subprocess.Popen(command, stdout=log, stderr=None if spec.dashboard else subprocess.STDOUT, env=env,
+    return subprocess.Popen(command, stdout=log, stderr=None if config.dashboard else subprocess.STDOUT, env=env,
                             start_new_session=True)
 
 
@@ -251,33 +258,33 @@ def stop_graph(process: subprocess.Popen) -> None:
     process.wait(timeout=30)
 
 
-def run_ros_mode(spec: RunSpec, launch_script: Path) -> dict:
+def run_ros_mode(config: RunConfig, launch_script: Path) -> dict:
     """The graph as separate processes through scripts/launch.sh, then metrics from its outputs."""
     start = time.monotonic()
-    spec.out.mkdir(parents=True, exist_ok=True)
-    with reserved_domain(spec) as domain, open(spec.out / "graph.log", "w") as log:
-        process = start_graph(dataclasses.replace(spec, domain_id=domain), launch_script, log)
+    config.out.mkdir(parents=True, exist_ok=True)
+    with reserved_domain(config) as domain, open(config.out / "graph.log", "w") as log:
+        process = start_graph(dataclasses.replace(config, domain_id=domain), launch_script, log)
         try:
             code = process.wait()
         except KeyboardInterrupt:
             stop_graph(process)
             raise
-    return ros_metrics(spec, code, time.monotonic() - start)
+    return ros_metrics(config, code, time.monotonic() - start)
 
 
-def ros_metrics(spec: RunSpec, code: int, wall: float) -> dict:
+def ros_metrics(config: RunConfig, code: int, wall: float) -> dict:
     """metrics.json of a finished graph run from the bridge's summary and metrics."""
     if code != 0:
-        raise RuntimeError(f"the ROS graph exited with {code}; see {spec.out / 'graph.log'}")
-    scenario = spec.scenario()
-    bridge_out = spec.out / "sumo"
+        raise RuntimeError(f"the ROS graph exited with {code}; see {config.out / 'graph.log'}")
+    scenario = config.scenario
+    bridge_out = config.out / "sumo"
     summary = json.loads((bridge_out / "bridge_summary.json").read_text())
     collected = json.loads((bridge_out / COLLECTED_FILE).read_text())
-    (bridge_out / TRAJECTORIES_FILE).replace(spec.out / TRAJECTORIES_FILE)
+    (bridge_out / TRAJECTORIES_FILE).replace(config.out / TRAJECTORIES_FILE)
     origin = {d.vehicle_id: d.origin for d in _departures(scenario)}
-    metrics = assemble_metrics(spec, scenario, collected, summary, spec.out / "sumo" / "tripinfo.xml",
+    metrics = assemble_metrics(config, collected, summary, config.out / "sumo" / "tripinfo.xml",
                                lambda v: origin.get(v, 0), wall)
-    write_json(spec.out / "metrics.json", metrics)
+    write_json(config.out / "metrics.json", metrics)
     return metrics
 
 

@@ -1,4 +1,4 @@
-"""The paper's grid: every (demand, penetration, seed) as its own ``rampgame run`` process.
+"""The paper's grid: every (demand, penetration, seed) as a run in a fresh process of its own.
 
 Runs go in parallel (``jobs`` local processes, or the workers of a Dask distributed scheduler
 with ``cluster``), each ROS run on a DDS domain of its own; a run that fails is reported with
@@ -14,7 +14,6 @@ import csv
 import dataclasses
 import itertools
 import json
-import os
 import signal
 import subprocess
 import sys
@@ -23,6 +22,9 @@ from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
+
+from rampgame_bringup.fresh_process import start_run
+from rampgame_bringup.runner import RunConfig
 
 CSV_COLUMNS = [
     "demand", "penetration", "seed", "status", "ramp_avg_speed_mps", "mainline_avg_speed_mps",
@@ -40,17 +42,15 @@ CLUSTER_CONNECT_TIMEOUT_S = 10  # s to reach the scheduler
 
 @dataclass(frozen=True)
 class SweepSpec:
-    """A grid of runs."""
+    """A grid of runs: ``base`` at every (demand, penetration, seed)."""
 
+    base: RunConfig
     demands: tuple[float, ...]
     penetrations: tuple[float, ...]
     seeds: tuple[int, ...]
     out: Path
     jobs: int
-    mode: str = "ros"
-    duration: float = 1800.0
     force: bool = False
-    extra_args: tuple[str, ...] = ()
     cluster: str | None = None  # address of a Dask scheduler (tcp://host:port); None: local processes
 
     def cells(self) -> list[tuple[float, float, int]]:
@@ -101,13 +101,8 @@ def _one(spec: SweepSpec, cell: tuple[float, float, int]) -> dict:
     metrics_file = folder / "metrics.json"
     if not (metrics_file.exists() and not spec.force):
         folder.mkdir(parents=True, exist_ok=True)
-        command = [sys.executable, "-m", "rampgame_bringup.cli", "run",
-                   "--demand", f"{demand:g}", "--penetration", f"{penetration:g}", "--seed", str(seed),
-                   "--duration", f"{spec.duration:g}", "--mode", spec.mode, "--out", str(folder), *spec.extra_args]
-        # no ROS_DOMAIN_ID: each run reserves a free domain of its own (runner.reserved_domain)
-        env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
         with open(folder / "run.log", "w") as log:
-            process = subprocess.Popen(command, stdout=log, stderr=subprocess.STDOUT, env=env)
+            process = start_run(spec.base.for_cell(demand, penetration, seed, folder), log)
             _RUNNING.add(process)
             try:
                 code = process.wait()

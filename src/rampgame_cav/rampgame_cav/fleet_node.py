@@ -29,6 +29,7 @@ from rampgame_cav.strategy import Geometry, Origin, StrategyConfig, V2VKind, V2V
 from rampgame_cav.strategy.batch import CavRows, RadarRows
 from rampgame_wire.conversions import (append_command, append_declared, append_v2v, deliveries, radar_columns,
                                        state_columns, v2v_entries)
+from rampgame_wire.parameters import config_mapping_from_parameters, declare_config_parameters, reject_changes_of
 from rampgame_wire.protocol import (LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_DECISIONS,
                                     TOPIC_INVITATIONS, TOPIC_RADAR, TOPIC_RESPONSES, TOPIC_RUN_STATUS, TOPIC_SCENARIO,
                                     TOPIC_STEP, partition_of, stamp)
@@ -93,8 +94,9 @@ class CavFleetNode(Node):
 
     def __init__(self, executor, name: str = "cav_fleet", **kwargs) -> None:
         super().__init__(name, **kwargs)
-        self.declare_parameter("strategy", "game_theory")
-        self.declare_parameter("strategy_file", "")
+        self.declare_parameter("strategy_name", "game_theory", ParameterDescriptor(
+            description="the merging strategy: a built-in name or package.module:Class"))
+        strategy_parameters = declare_config_parameters(self, "strategy", StrategyConfig())
         self.declare_parameter("partition_index", 0)
         self.declare_parameter("partition_count", 1)
         self.declare_parameter("vehicle_id", "")
@@ -102,9 +104,9 @@ class CavFleetNode(Node):
             description="comma-separated CAVs this fleet leaves to other hosts (a cav_agent process each)"))
         self.declare_parameter("bridge_timeout", 30.0)
         self._executor = executor
-        strategy_file = self.get_parameter("strategy_file").value
-        self.strategy_config = StrategyConfig.from_yaml(strategy_file) if strategy_file else StrategyConfig()
-        self._strategy = self.get_parameter("strategy").value
+        self.strategy_config = StrategyConfig.from_mapping(
+            config_mapping_from_parameters(self, "strategy", strategy_parameters))
+        self._strategy = self.get_parameter("strategy_name").value
         strategy_factory(self._strategy)  # an unknown strategy is an error now, not at the first CAV
         self.host: AgentHost | None = None  # made when the geometry is known (/scenario)
         self._index = self.get_parameter("partition_index").value
@@ -114,6 +116,10 @@ class CavFleetNode(Node):
         self._only = self.get_parameter("vehicle_id").value
         self._excluded = {v for v in self.get_parameter("excluded_vehicles").value.split(",") if v}
         self._bridge_timeout = self.get_parameter("bridge_timeout").value
+        read_once = set(strategy_parameters) | {"strategy_name", "partition_index", "partition_count", "vehicle_id",
+                                                "excluded_vehicles", "bridge_timeout"}
+        self.add_on_set_parameters_callback(reject_changes_of(read_once.__contains__,
+                                                              "are read once, when the fleet starts"))
         self._hosted: dict[str, bool] = {}  # vehicle id -> whether this fleet hosts it (fixed per id)
         self.geometry: Geometry | None = None
         self.agents: dict[str, CavAgentNode] = {}
@@ -323,7 +329,8 @@ def _main(argv: list[str] | None, prog: str, description: str) -> None:
 def fleet_main(args: list[str] | None = None) -> None:
     """Entry point of ``cav_fleet``: the agents of every CAV of one partition."""
     _main(args, "cav_fleet", "Host the CAV agent nodes of one partition (parameters partition_index, "
-          "partition_count, strategy, strategy_file, bridge_timeout) and play the merging game over DDS.")
+          "partition_count, strategy_name, strategy.* (every StrategyConfig field), bridge_timeout) and play the "
+          "merging game over DDS.")
 
 
 def agent_main(args: list[str] | None = None) -> None:

@@ -28,8 +28,10 @@ def test_bad_values_name_the_field(field, value):
 
 
 def test_unknown_keys_are_rejected():
-    with pytest.raises(ValueError, match="unknown strategy parameter"):
+    with pytest.raises(ValueError, match=r"unknown key\(s\) \['desired_sped'\] in strategy"):
         StrategyConfig.from_mapping({"desired_sped": 20.0})
+    with pytest.raises(ValueError, match="strategy.time_gap must be a number"):
+        StrategyConfig.from_mapping({"time_gap": "1 s"})
 
 
 def test_plain_and_ros_yaml(tmp_path):
@@ -39,8 +41,8 @@ def test_plain_and_ros_yaml(tmp_path):
     assert cfg.conflict_horizon == 3.0 and isinstance(cfg.conflict_horizon, float)
     assert cfg.d2e_mode == "current"
     ros = tmp_path / "ros.yaml"
-    ros.write_text("/**:\n  ros__parameters:\n    strategy:\n      time_gap: 1.5\n")
-    assert StrategyConfig.from_yaml(ros).time_gap == 1.5
+    ros.write_text("/**:\n  ros__parameters:\n    strategy:\n      time_gap: 1.5\n    strategy.min_gap: 4\n")
+    assert (StrategyConfig.from_yaml(ros).time_gap, StrategyConfig.from_yaml(ros).min_gap) == (1.5, 4.0)
 
 
 def test_unreadable_and_malformed_yaml(tmp_path):

@@ -26,7 +26,7 @@ from pathlib import Path
 import rclpy
 from rampgame_msgs.msg import (CavCommands, DriverInput, RadarDetections, RunStatus, ScenarioInfo, StepInfo,
                                VehicleStates)
-from rcl_interfaces.msg import IntegerRange, ParameterDescriptor, SetParametersResult
+from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rclpy.duration import Duration
 from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import ExternalShutdownException
@@ -41,12 +41,12 @@ from rampgame_wire.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, RECORDER_
                                     TOPIC_CAV_STATES, TOPIC_CLOCK, TOPIC_COMMANDS, TOPIC_DRIVER_INPUT,
                                     TOPIC_LEGACY_STATES, TOPIC_RADAR, TOPIC_RECORDER_PROGRESS, TOPIC_RUN_STATUS,
                                     TOPIC_SCENARIO, TOPIC_STEP, partition_of, stamp)
+from rampgame_wire.parameters import config_mapping_from_parameters, declare_config_parameters, reject_changes_of
 from rampgame_wire.records import Command
 from sumo_bridge.core import BridgeCore, DriverInput as DriverInputRecord
 from sumo_bridge.metrics import MetricsCollector
 from sumo_bridge.moves import MovesModel
-from sumo_bridge.parameters import config_mapping_from_parameters, declare_config_parameters
-from sumo_bridge.scenario import ScenarioConfig
+from sumo_bridge.scenario import UNIT_RANGES, ScenarioConfig
 
 FREE_RUN_BURST = 200  # steps advanced per timer tick while no CAV is active
 FINISH_ACK_TIMEOUT_S = 10.0
@@ -58,7 +58,7 @@ class SumoBridgeNode(Node):
 
     def __init__(self, **kwargs) -> None:
         super().__init__("sumo_bridge", **kwargs)
-        self._names = declare_config_parameters(self, "scenario", ScenarioConfig())
+        self._names = declare_config_parameters(self, "scenario", ScenarioConfig(), UNIT_RANGES)
         self.declare_parameter("output_dir", "results/bridge")
         self.declare_parameter("agent_hosts", 1, ParameterDescriptor(
             description="agent processes (fleets, single agents) to wait for before step 0; 0: do not wait",
@@ -73,7 +73,9 @@ class SumoBridgeNode(Node):
         self.declare_parameter("startup_timeout", 30.0, ParameterDescriptor(
             description="s of wall time to wait for the agent hosts before starting anyway"))
         scenario = ScenarioConfig.from_mapping(config_mapping_from_parameters(self, "scenario", self._names))
-        self.add_on_set_parameters_callback(self._reject_changes)
+        self.add_on_set_parameters_callback(reject_changes_of(
+            lambda name: name.startswith("scenario.") or name == "output_dir",
+            "are fixed once the scenario has been loaded"))
         self.output_dir = Path(self.get_parameter("output_dir").value)
         self.core = BridgeCore(scenario, self.output_dir)
         self.scenario = scenario
@@ -114,14 +116,6 @@ class SumoBridgeNode(Node):
         self._timer = self.create_timer(0.001, self._tick)
         self.get_logger().info(f"scenario ready: {len(self.core.departures)} vehicles, "
                                f"{sum(d.is_cav for d in self.core.departures)} CAVs; output in {self.output_dir}")
-
-    # -- parameters -------------------------------------------------------------------
-    def _reject_changes(self, params) -> SetParametersResult:
-        changed = [p.name for p in params if p.name.startswith("scenario.") or p.name == "output_dir"]
-        if changed:
-            return SetParametersResult(successful=False,
-                                       reason=f"{changed} are fixed once the scenario has been loaded")
-        return SetParametersResult(successful=True)
 
     # -- lockstep -----------------------------------------------------------------------
     def _on_commands(self, msg: CavCommands) -> None:

@@ -10,18 +10,19 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import typing
-from dataclasses import dataclass, field, fields
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-import yaml
+from rampgame_wire.config import build, load_section
 
-from sumo_bridge.config_tree import unflatten
 from sumo_bridge.demand import DemandSpec, VehicleParameters
 from sumo_bridge.frame import Routes
 from sumo_bridge.network import (MAINLINE_IN_EDGE, MAINLINE_OUT_EDGE, MERGE_EDGE, RAMP_EDGE, NetworkGeometry)
 from sumo_bridge.radar import RadarConfig
+
+
+UNIT_RANGES = {"demand.penetration", "demand.ramp_share", "v2v.loss", "radar.detection_probability"}  # in [0, 1]
 
 
 @dataclass(frozen=True)
@@ -98,24 +99,12 @@ class ScenarioConfig:
     @classmethod
     def from_mapping(cls, data: dict[str, Any]) -> "ScenarioConfig":
         """Build from nested mappings; unknown keys and bad values raise ``ValueError``."""
-        return _build(cls, data, "scenario")
+        return build(cls, data, "scenario")
 
     @classmethod
     def from_yaml(cls, path: Path | str) -> "ScenarioConfig":
         """Load a scenario YAML file (plain mapping, or ``/**: ros__parameters: scenario:``)."""
-        try:
-            data = yaml.safe_load(Path(path).read_text()) or {}
-        except OSError as error:
-            raise ValueError(f"cannot read scenario file {path}: {error.strerror}") from error
-        except yaml.YAMLError as error:
-            raise ValueError(f"malformed scenario file {path}: {error}") from error
-        if not isinstance(data, dict):
-            raise ValueError(f"scenario file {path} must hold a mapping")
-        if "/**" in data:
-            params = (data["/**"] or {}).get("ros__parameters", {})
-            dotted = {k[len("scenario."):]: v for k, v in params.items() if k.startswith("scenario.")}
-            data = {**params.get("scenario", {}), **unflatten(dotted)}
-        return cls.from_mapping(data)
+        return cls.from_mapping(load_section(path, "scenario"))
 
     def replace(self, section: str, **changes: Any) -> "ScenarioConfig":
         """A copy with some fields of one section changed (validated again)."""
@@ -124,53 +113,3 @@ class ScenarioConfig:
     def as_dict(self) -> dict[str, Any]:
         """Nested plain values (for results records)."""
         return dataclasses.asdict(self)
-
-
-def _build(cls: type, data: Any, where: str) -> Any:
-    if not isinstance(data, dict):
-        raise ValueError(f"{where} must be a mapping, got {data!r}")
-    hints = typing.get_type_hints(cls)
-    known = {f.name for f in fields(cls)}
-    unknown = sorted(set(data) - known)
-    if unknown:
-        raise ValueError(f"unknown key(s) {unknown} in {where}; known: {sorted(known)}")
-    values = {}
-    for name, raw in data.items():
-        values[name] = _convert(hints[name], raw, f"{where}.{name}")
-    try:
-        return cls(**values)
-    except TypeError as error:
-        raise ValueError(f"{where}: {error}") from error
-
-
-def _convert(hint: Any, raw: Any, where: str) -> Any:
-    if dataclasses.is_dataclass(hint):
-        return _build(hint, raw, where)
-    origin = typing.get_origin(hint)
-    if origin is tuple:
-        if not isinstance(raw, (list, tuple)):
-            raise ValueError(f"{where} must be a list, got {raw!r}")
-        args = typing.get_args(hint)
-        item = args[0]
-        if len(args) == 2 and args[1] is Ellipsis:
-            return tuple(_convert(item, v, where) for v in raw)
-        if len(raw) != len(args):
-            raise ValueError(f"{where} must have {len(args)} items, got {raw!r}")
-        return tuple(_convert(a, v, where) for a, v in zip(args, raw))
-    if hint is float:
-        if isinstance(raw, bool) or not isinstance(raw, (int, float)):
-            raise ValueError(f"{where} must be a number, got {raw!r}")
-        return float(raw)
-    if hint is int:
-        if isinstance(raw, bool) or not isinstance(raw, int):
-            raise ValueError(f"{where} must be an integer, got {raw!r}")
-        return raw
-    if hint is bool:
-        if not isinstance(raw, bool):
-            raise ValueError(f"{where} must be true or false, got {raw!r}")
-        return raw
-    if hint is str:
-        if not isinstance(raw, str):
-            raise ValueError(f"{where} must be a string, got {raw!r}")
-        return raw
-    raise ValueError(f"{where}: unsupported type {hint!r}")

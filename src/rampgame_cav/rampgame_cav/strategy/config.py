@@ -14,7 +14,7 @@ from dataclasses import dataclass, fields
 from pathlib import Path
 from typing import Any
 
-import yaml
+from rampgame_wire.config import build, load_section
 
 D2E_MODES = ("predicted", "current")
 COMPETITOR_MODELS = ("constant_speed", "complementary")
@@ -106,34 +106,14 @@ class StrategyConfig:
 
     @classmethod
     def from_mapping(cls, values: Mapping[str, Any]) -> "StrategyConfig":
-        """Build from a mapping of parameter names; an unknown name is a ``ValueError``."""
-        known = {f.name: f for f in fields(cls)}
-        unknown = sorted(set(values) - set(known))
-        if unknown:
-            raise ValueError(f"unknown strategy parameter(s) {unknown}; known: {sorted(known)}")
-        converted = {}
-        for name, value in values.items():
-            # YAML writes 3 for 3.0: accept integers for float parameters
-            if known[name].type == "float" and isinstance(value, int) and not isinstance(value, bool):
-                value = float(value)
-            converted[name] = value
-        return cls(**converted)
+        """Build from a mapping of parameter names; an unknown name or a mistyped value is a ``ValueError``."""
+        return build(cls, dict(values), "strategy")
 
     @classmethod
     def from_yaml(cls, path: Path | str) -> "StrategyConfig":
         """Load from a YAML file: a plain mapping, or a ROS 2 parameter file whose
-        ``/**: ros__parameters:`` holds a ``strategy:`` mapping."""
-        try:
-            data = yaml.safe_load(Path(path).read_text()) or {}
-        except OSError as error:
-            raise ValueError(f"cannot read strategy config {path}: {error.strerror}") from error
-        except yaml.YAMLError as error:
-            raise ValueError(f"malformed strategy config {path}: {error}") from error
-        if not isinstance(data, dict):
-            raise ValueError(f"strategy config {path} must hold a mapping")
-        if "/**" in data:
-            data = (data["/**"] or {}).get("ros__parameters", {}).get("strategy", {})
-        return cls.from_mapping(data)
+        ``/**: ros__parameters:`` holds ``strategy:`` (nested or as ``strategy.*`` names)."""
+        return cls.from_mapping(load_section(path, "strategy"))
 
     def replace(self, **changes: Any) -> "StrategyConfig":
         """A copy with some parameters changed (validated again)."""
