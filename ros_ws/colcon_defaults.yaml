@@ -6,3 +6,5 @@ build:
     - "-DCMAKE_PROJECT_INCLUDE=../../ros_ws/cmake/prune_missing_include_dirs.cmake"
     - "-DBUILD_TESTING=OFF"
     - "-DPython3_FIND_VIRTUALENV=ONLY"
+test:
+  base-paths: ["../src"]  # colcon test runs each package's src/<pkg>/test with pytest

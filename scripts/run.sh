@@ -1,12 +1,14 @@
 #!/usr/bin/env bash
 # The main job: the paper's experiment (3 demands x 4 CAV penetrations, 30 simulated minutes
-# each, seed 1) through the ROS 2 graph, into results/ (results.csv, report.md, plots).
+# each, seed 1) through the ROS 2 graph (its nodes composed in one process per run, over DDS), into
+# results/ (results.csv, report.md, plots).
 # Bootstraps the environment first (idempotent). Extra arguments go to `rampgame sweep`
-# (e.g. --seeds 1,2,3 --jobs 2 --mode direct); finished runs are skipped unless --force.
+# (e.g. --seeds 1,2,3 --jobs 2 --mode direct, or --graph processes: one process per node); finished runs
+# are skipped unless --force.
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 "$repo/scripts/bootstrap.sh"
 # shellcheck source=scripts/env.sh
 source "$repo/scripts/env.sh"
 cd "$repo"
-rampgame_exec --replace rampgame_bringup rampgame sweep --mode ros --out results "$@"
+rampgame_exec --replace rampgame_bringup rampgame sweep --mode ros --graph composed --out results "$@"

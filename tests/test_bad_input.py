@@ -42,6 +42,10 @@ CASES = {
         r"cannot read network file"),
     "malformed scenario YAML": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5",
                                            "--config", _config(d, "demand: [1, 2\n")], r"malformed scenario file"),
+    "strategy beyond the vehicle": (
+        lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--strategy-config",
+                   _config(d, "accel_max: 4.0\n")],
+        r"strategy.accel_max \(4.0\) is beyond the vehicle's vehicles.accel \(3.0\)"),
     "unknown strategy": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--strategy", "nope"],
                          r"unknown strategy 'nope'"),
     "bag folder missing": (lambda d: ["run", "--demand", "1400", "--penetration", "0.5", "--bag",

@@ -15,6 +15,7 @@ setup(
         ("share/" + package_name + "/data/moves", glob("data/moves/*")),
     ],
     install_requires=["setuptools"],
+    tests_require=["pytest"],
     zip_safe=True,
     maintainer="rampgame developers",
     maintainer_email="dev@rampgame.invalid",

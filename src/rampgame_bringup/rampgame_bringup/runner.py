@@ -76,6 +76,7 @@ class RunConfig:
             else source.geometry.mainline_lanes
         with_human_driver(departures(self.scenario.demand, lanes), self.scenario.bridge.human_vehicle)
         strategy_factory(self.strategy_name)
+        self._check_strategy_within_the_vehicle()
         if self.mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {self.mode!r}")
         if (self.markers or self.dashboard) and self.mode != "ros":
@@ -93,6 +94,18 @@ class RunConfig:
                 raise ValueError(f"--bag {self.bag} exists already: a bag is never overwritten")
             if not self.bag.parent.is_dir() or not os.access(self.bag.parent, os.W_OK):
                 raise ValueError(f"--bag {self.bag}: its folder {self.bag.parent} is missing or not writable")
+
+
+    def _check_strategy_within_the_vehicle(self) -> None:
+        """The strategy's limits are the CAV's own: beyond the scenario's vehicle, the bridge would clamp its
+        commands (and count them) instead of the strategy planning with what the vehicle can do."""
+        s, v = self.strategy, self.scenario.vehicles
+        for name, value, limit, vehicle_name in (("accel_max", s.accel_max, v.accel, "vehicles.accel"),
+                                                 ("accel_min", -s.accel_min, v.decel, "vehicles.decel"),
+                                                 ("desired_speed", s.desired_speed, v.max_speed, "vehicles.max_speed")):
+            if value > limit:
+                raise ValueError(f"strategy.{name} ({getattr(s, name)}) is beyond the vehicle's {vehicle_name} "
+                                 f"({limit}): the bridge would clamp every such command")
 
 
 def _with_cell(scenario: ScenarioConfig, demand: float, penetration: float, seed: int,
