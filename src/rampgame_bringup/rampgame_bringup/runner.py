@@ -95,7 +95,6 @@ class RunConfig:
             if not self.bag.parent.is_dir() or not os.access(self.bag.parent, os.W_OK):
                 raise ValueError(f"--bag {self.bag}: its folder {self.bag.parent} is missing or not writable")
 
-
     def _check_strategy_within_the_vehicle(self) -> None:
         """The strategy's limits are the CAV's own: beyond the scenario's vehicle, the bridge would clamp its
         commands (and count them) instead of the strategy planning with what the vehicle can do."""
