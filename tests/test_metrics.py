@@ -40,7 +40,7 @@ def test_collector_and_tripinfo_agree_within_one_percent(tmp_path):
     collector = MetricsCollector(0.02, core.frame.merge_zone_length)
     while not core.finished:
         d = core.current
-        collector.observe(d.step, d.ids, d.origin.tolist(), d.lane.tolist(), d.s.tolist(), d.speed.tolist())
+        collector.observe_data(d)
         core.advance([])
     core.close()
     ours = collector.result(MOVES)
@@ -51,6 +51,19 @@ def test_collector_and_tripinfo_agree_within_one_percent(tmp_path):
         # both fuel models agree on the order of magnitude (they are different models)
         assert 0.5 < ours[cls]["fuel_g_per_mile"] / sumo[cls].hbefa_fuel_g_per_mile < 2.0
     assert ours["merge"]["merged"] == ours["ramp"]["vehicles"]
+
+
+def test_zone_end_waits_of_any_vehicle_and_of_cavs():
+    # a human stands at the end of a 200 m zone for steps 0..100 (2 s), a CAV beside it for steps 10..60 (1 s)
+    collector = MetricsCollector(0.02, 200.0)
+    for step in range(120):
+        human_speed = 0.0 if step <= 100 else 2.0
+        cav_speed = 0.0 if 10 <= step <= 60 else 2.0
+        collector.observe(step, ["ramp.1", "ramp.2"], [1, 1], [-1, -1], [199.0, 190.0], [human_speed, cav_speed],
+                          [False, True])
+    safety = collector.result(MOVES)["safety"]
+    assert safety["max_zone_end_wait_s"] == pytest.approx(2.0)
+    assert safety["cav_max_zone_end_wait_s"] == pytest.approx(1.0)
 
 
 def test_confidence_interval():

@@ -26,7 +26,8 @@ def metrics_from_bag(bag: Path) -> dict:
         if pair is not None and collector is not None:
             legacy, cavs = pair
             collector.observe(msg.step, [*legacy.id, *cavs.id], [*legacy.origin, *cavs.origin],
-                              [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed])
+                              [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed],
+                              [False] * len(legacy.id) + [True] * len(cavs.id))
     if collector is None:
         raise ValueError(f"{bag} has no /scenario message: not a rampgame bag")
     return collector.result(MovesModel.load())

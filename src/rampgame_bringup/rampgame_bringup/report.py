@@ -112,8 +112,8 @@ def write_report(out: Path) -> Path:
     lines += _table(rows, "fuel_g_per_mile_hbefa", {}, "g/mile", "lower", demands)
     lines += ["## Safety and health of the runs", "",
               "| demand | CAVs | seed | collisions (CAV) | teleports | emergency brakes | min TTC s | "
-              "merged (in zone) | longest zone-end wait s | uncommanded lane changes | fallback steps | rejected | "
-              "sim s | wall s |",
+              "merged (in zone) | longest zone-end wait s (CAV) | uncommanded lane changes | fallback steps | "
+              "rejected | sim s | wall s |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         if r["status"] != "ok":
@@ -123,7 +123,8 @@ def write_report(out: Path) -> Path:
         lines.append(f"| {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | {int(r['collisions'])} "
                      f"({int(r['cav_collisions'])}) | {int(r['teleports'])} | {int(r['emergency_brakes'])} | "
                      f"{r['min_ttc_s']:.2f} | {int(r['merged'])} ({int(r['merged_within_zone'])}) | "
-                     f"{r['max_zone_end_wait_s']:.1f} | {int(r['uncommanded_lane_changes'])} | "
+                     f"{r['max_zone_end_wait_s']:.1f} ({r['cav_max_zone_end_wait_s']:.1f}) | "
+                     f"{int(r['uncommanded_lane_changes'])} | "
                      f"{int(r['fallback_steps'])} | {int(r['rejected_commands'])} | {r['sim_time_s']:.0f} | "
                      f"{r['wall_time_s']:.0f} |")
     lines += ["", "## Figures", "", "![speed](fig4_speed.png)", "", "![fuel](fig5_fuel.png)", "",

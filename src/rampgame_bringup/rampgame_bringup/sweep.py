@@ -33,9 +33,8 @@ CSV_COLUMNS = [
     "ramp_tripinfo_avg_speed_mps", "mainline_tripinfo_avg_speed_mps", "ramp_stops_per_vehicle",
     "mainline_stops_per_vehicle", "merged", "merged_within_zone", "min_ttc_s", "collisions", "cav_collisions",
     "teleports", "cav_teleports", "emergency_brakes", "cav_emergency_brakes", "clamped_commands", "vehicles_inserted",
-    "vehicles_arrived", "fallback_steps",
-    "rejected_commands", "uncommanded_lane_changes", "max_zone_end_wait_s", "humans_yield_to_cavs", "sim_time_s",
-    "wall_time_s", "mode", "run_dir",
+    "vehicles_arrived", "fallback_steps", "rejected_commands", "uncommanded_lane_changes", "max_zone_end_wait_s",
+    "cav_max_zone_end_wait_s", "humans_yield_to_cavs", "sim_time_s", "wall_time_s", "mode", "run_dir",
 ]
 CLUSTER_CONNECT_TIMEOUT_S = 10  # s to reach the scheduler
 
@@ -87,6 +86,7 @@ def row_of(metrics: dict, demand: float, penetration: float, seed: int, folder: 
         "rejected_commands": metrics["rejected_commands"],
         "uncommanded_lane_changes": metrics["uncommanded_lane_changes"],
         "max_zone_end_wait_s": metrics["safety"]["max_zone_end_wait_s"],
+        "cav_max_zone_end_wait_s": metrics["safety"]["cav_max_zone_end_wait_s"],
         "humans_yield_to_cavs": metrics["humans_yield_to_cavs"], "sim_time_s": metrics["sim_time_s"],
         "wall_time_s": metrics["wall_time_s"], "mode": metrics["mode"], "run_dir": str(folder),
     }

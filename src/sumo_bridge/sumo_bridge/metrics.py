@@ -58,9 +58,10 @@ class MetricsCollector:
         self.steps = 0
         self._waiting_since: dict[str, int] = {}  # vehicle standing at the zone end -> first step of the wait
         self.max_zone_end_wait_steps = 0
+        self.cav_max_zone_end_wait_steps = 0  # the same, CAVs only (the strategy's liveness)
 
     def observe(self, step: int, ids: Sequence[str], origin: Sequence[int], lane: Sequence[int],
-                s: Sequence[float], speed: Sequence[float]) -> None:
+                s: Sequence[float], speed: Sequence[float], is_cav: Sequence[bool]) -> None:
         """One step's states (any vehicle order)."""
         self.steps += 1
         dt = self.step_length
@@ -85,8 +86,10 @@ class MetricsCollector:
                 self.merge_s[vid] = float(s[i])
             self._last_lane[vid] = ln
             if ln == LANE_RAMP and v < STOP_SPEED and float(s[i]) >= self.merge_zone_length - ZONE_END_REACH:
-                since = self._waiting_since.setdefault(vid, step)
-                self.max_zone_end_wait_steps = max(self.max_zone_end_wait_steps, step - since)
+                waited = step - self._waiting_since.setdefault(vid, step)
+                self.max_zone_end_wait_steps = max(self.max_zone_end_wait_steps, waited)
+                if is_cav[i]:
+                    self.cav_max_zone_end_wait_steps = max(self.cav_max_zone_end_wait_steps, waited)
             else:
                 self._waiting_since.pop(vid, None)
         for o, speeds in per_class.items():
@@ -99,7 +102,7 @@ class MetricsCollector:
     def observe_data(self, data: StepData) -> None:
         """One step of the bridge's own data."""
         self.observe(data.step, data.ids, data.origin.tolist(), data.lane.tolist(), data.s.tolist(),
-                     data.speed.tolist())
+                     data.speed.tolist(), data.is_cav.tolist())
 
     def _observe_ttc(self, lane: np.ndarray, s: np.ndarray, speed: np.ndarray) -> None:
         if len(s) < 2:
@@ -151,7 +154,8 @@ class MetricsCollector:
             "s_max_m": float(merges.max()) if len(merges) else math.nan,
         }
         out["safety"] = {"min_ttc_s": self.min_ttc, "low_ttc_vehicle_steps": self.low_ttc_steps,
-                         "max_zone_end_wait_s": self.max_zone_end_wait_steps * self.step_length}
+                         "max_zone_end_wait_s": self.max_zone_end_wait_steps * self.step_length,
+                         "cav_max_zone_end_wait_s": self.cav_max_zone_end_wait_steps * self.step_length}
         return out
 
     def write(self, folder: Path, moves: MovesModel) -> None:
