@@ -5,9 +5,10 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class Command:
-    """One CAV's command for step ``step`` (one CavCommands.msg entry)."""
+    """One CAV's command for step ``step`` (one CavCommands.msg entry; a value: not frozen only because a
+    frozen dataclass costs five times as much to build, and every CAV sends one every step)."""
 
     step: int
     vehicle_id: str

@@ -57,9 +57,10 @@ class StepCounts:
     collisions: tuple[tuple[str, str], ...]  # (collider, victim) of every collision SUMO saw this step
 
 
-@dataclass(frozen=True, slots=True)
+@dataclass(slots=True)
 class VehicleSample:
-    """One vehicle's subscribed variables after a step."""
+    """One vehicle's subscribed variables after a step (a value: not frozen only because a frozen dataclass
+    costs five times as much to build, and every vehicle gets one every step)."""
 
     edge: str
     lane_index: int
