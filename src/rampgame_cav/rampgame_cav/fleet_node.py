@@ -27,7 +27,7 @@ from rclpy.utilities import remove_ros_args
 from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import Geometry, Origin, StrategyConfig, V2VKind, V2VMessage, strategy_factory
 from rampgame_cav.strategy.batch import CavRows, RadarRows
-from rampgame_wire.conversions import (append_command, append_declared, append_v2v, deliveries, radar_columns,
+from rampgame_wire.conversions import (append_declared, append_v2v, deliveries, radar_columns, set_commands,
                                        state_columns, v2v_entries)
 from rampgame_wire.parameters import config_mapping_from_parameters, declare_config_parameters, reject_changes_of
 from rampgame_wire.protocol import (LATCHED_QOS, STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_DECISIONS,
@@ -259,9 +259,10 @@ class CavFleetNode(Node):
         for vehicle_id in ours:
             if vehicle_id not in self.agents:
                 self._create_agent(vehicle_id)
-        for agent in self.host.step(k, cavs, radar_rows, {v: tuple(m) for v, m in inbox.items()}):
+        agents = self.host.step(k, cavs, radar_rows, {v: tuple(m) for v, m in inbox.items()})
+        set_commands(commands, [agent.command(k) for agent in agents])
+        for agent in agents:
             vehicle_id, d = agent.vehicle_id, agent.decision
-            append_command(commands, agent.command(k))
             for m in agent.sent:
                 append_v2v(invitations if m.kind == V2VKind.INVITATION else responses, m)
                 append_declared(commands, m.sender, m.recipient, m.kind)

@@ -4,13 +4,14 @@ The bridge turns its step arrays into messages (:func:`vehicle_states`, :func:`r
 :func:`step_info`) and command batches back into :class:`~rampgame_wire.records.Command`
 records (:func:`commands_from`); an agent host turns the messages into columns
 (:func:`state_columns`, :func:`radar_columns`, :func:`v2v_entries`) and its decisions into a
-batch (:func:`append_command`, :func:`append_v2v`). Direct mode joins the radar with the step's
+batch (:func:`set_commands`, :func:`append_v2v`). Direct mode joins the radar with the step's
 arrays exactly as the messages do (:func:`radar_targets`). Readers of both state topics pair
 them by step (:class:`StatePairs`).
 """
 
 from __future__ import annotations
 
+import array
 from collections.abc import Sequence
 from typing import Protocol
 
@@ -23,6 +24,9 @@ from rampgame_wire.protocol import TOPIC_CAV_STATES, TOPIC_LEGACY_STATES, stamp
 from rampgame_wire.records import Command
 
 AGENT_STATE_FIELDS = ("origin", "lane", "s", "speed", "acceleration", "length")  # what an agent reads of a CAV
+_STATE_ARRAYS = (("origin", "B"), ("lane", "b"), ("s", "d"), ("speed", "d"), ("acceleration", "d"), ("length", "d"),
+                 ("x", "d"), ("y", "d"), ("heading", "d"))
+_DTYPES = {"B": np.uint8, "b": np.int8, "I": np.uint32, "d": np.float64}
 
 
 class RadarArrays(Protocol):
@@ -85,6 +89,12 @@ class V2VFields(Protocol):
 
 
 # -- bridge -> agents and observers ---------------------------------------------------------------
+def _typed(code: str, values: np.ndarray) -> array.array:
+    """A numeric array field (array type ``code``) from numpy values in one copy: ``tolist()`` first would make
+    a Python object of every value."""
+    return array.array(code, np.ascontiguousarray(values, _DTYPES[code]).tobytes())
+
+
 def vehicle_states(data: StepArrays, mask: np.ndarray, frame_id: str = "merge") -> VehicleStates:
     """The VehicleStates message of the vehicles selected by boolean ``mask``."""
     msg = VehicleStates()
@@ -92,8 +102,9 @@ def vehicle_states(data: StepArrays, mask: np.ndarray, frame_id: str = "merge") 
     msg.header.frame_id = frame_id
     msg.step = data.step
     msg.id = [vid for vid, keep in zip(data.ids, mask) if keep]
-    for name in ("origin", "lane", "s", "speed", "acceleration", "length", "x", "y", "heading", "controlled"):
-        setattr(msg, name, getattr(data, name)[mask].tolist())
+    for name, code in _STATE_ARRAYS:
+        setattr(msg, name, _typed(code, getattr(data, name)[mask]))
+    msg.controlled = data.controlled[mask].tolist()  # bool[] is a list in rclpy
     return msg
 
 
@@ -112,14 +123,14 @@ def radar_detections(data: StepArrays) -> RadarDetections:
     msg.header.frame_id = "merge"
     msg.step = data.step
     msg.cav_id = list(data.active_cavs)
-    msg.first = r.first.tolist()
-    msg.count = r.count.tolist()
+    msg.first = _typed("I", r.first)
+    msg.count = _typed("I", r.count)
     msg.track_id = track_id
-    msg.sensor = r.sensor.tolist()
-    msg.lane = lane.tolist()
-    msg.distance = r.distance.tolist()
-    msg.range_rate = r.range_rate.tolist()
-    msg.length = length.tolist()
+    msg.sensor = _typed("B", r.sensor)
+    msg.lane = _typed("b", lane)
+    msg.distance = _typed("d", r.distance)
+    msg.range_rate = _typed("d", r.range_rate)
+    msg.length = _typed("d", length)
     return msg
 
 
@@ -161,13 +172,13 @@ def _lane_or_sentinel(lane: int | None) -> int:
     return NO_LANE_CHANGE if lane is None else lane
 
 
-def append_command(batch: CavCommands, command: Command) -> None:
-    """Add one CAV's command to a CavCommands batch."""
-    batch.vehicle_id.append(command.vehicle_id)
-    batch.acceleration.append(command.acceleration)
-    batch.target_lane.append(_lane_or_sentinel(command.target_lane))
-    batch.role.append(int(command.role))
-    batch.signal_lane.append(_lane_or_sentinel(command.signal_lane))
+def set_commands(batch: CavCommands, commands: Sequence[Command]) -> None:
+    """Fill a CavCommands batch's command arrays with one command per CAV, in order."""
+    batch.vehicle_id = [c.vehicle_id for c in commands]
+    batch.acceleration = [c.acceleration for c in commands]
+    batch.target_lane = [_lane_or_sentinel(c.target_lane) for c in commands]
+    batch.role = [int(c.role) for c in commands]
+    batch.signal_lane = [_lane_or_sentinel(c.signal_lane) for c in commands]
 
 
 def append_declared(batch: CavCommands, sender: str, recipient: str, kind: int) -> None:

@@ -8,8 +8,8 @@ from types import SimpleNamespace
 import numpy as np
 from rampgame_msgs.msg import CavCommands, GameInvitations, GameResponses, VehicleStates
 
-from rampgame_wire.conversions import (StatePairs, append_command, append_declared, append_v2v, commands_from,
-                                       radar_columns, radar_detections, radar_targets, state_columns, v2v_entries,
+from rampgame_wire.conversions import (StatePairs, append_declared, append_v2v, commands_from, radar_columns,
+                                       radar_detections, radar_targets, set_commands, state_columns, v2v_entries,
                                        vehicle_states)
 from rampgame_wire.enums import NO_LANE_CHANGE, Origin, Role, V2VKind
 from rampgame_wire.protocol import TOPIC_CAV_STATES, TOPIC_LEGACY_STATES
@@ -32,8 +32,7 @@ def test_a_command_batch_gives_back_its_commands_and_declarations():
     sent = [Command(7, "ramp.1", 1.25, None, int(Role.LEADER), signal_lane=0),
             Command(7, "main.2", -3.0, 0, int(Role.FOLLOWER))]
     batch = CavCommands(step=7, host="/fleet")
-    for command in sent:
-        append_command(batch, command)
+    set_commands(batch, sent)
     append_declared(batch, "ramp.1", "main.2", V2VKind.INVITATION)
     assert list(batch.target_lane) == [NO_LANE_CHANGE, 0] and list(batch.signal_lane) == [0, NO_LANE_CHANGE]
     commands, declared = commands_from(batch)
