@@ -22,6 +22,8 @@ from rcl_interfaces.msg import ParameterDescriptor
 from rclpy.executors import ExternalShutdownException
 from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
+from rclpy.parameter import Parameter
+from rclpy.type_description_service import START_TYPE_DESCRIPTION_SERVICE_PARAM
 from rclpy.utilities import remove_ros_args
 
 from rampgame_cav.runtime import AgentHost
@@ -47,7 +49,11 @@ class CavAgentNode(Node):
     the fleet's AgentHost, together with the other hosted CAVs')."""
 
     def __init__(self, vehicle_id: str, **kwargs) -> None:
-        super().__init__(node_name(vehicle_id), start_parameter_services=False, enable_rosout=False, **kwargs)
+        # no services, no rosout and not the graph's parameter file: an agent node only names its CAV in the graph
+        # (each service is two DDS endpoints more to create and discover for every CAV that enters)
+        super().__init__(node_name(vehicle_id), start_parameter_services=False, enable_rosout=False,
+                         use_global_arguments=False,
+                         parameter_overrides=[Parameter(START_TYPE_DESCRIPTION_SERVICE_PARAM, value=False)], **kwargs)
         self.vehicle_id = vehicle_id
 
 
