@@ -10,7 +10,7 @@ from rampgame_cav.strategy import GameTheoryStrategy, Geometry, Origin, Strategy
 from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, PerVehicleBatch, RadarRows
 from sumo_bridge.core import BridgeCore
 from sumo_bridge.metrics import MetricsCollector
-from sumo_bridge.moves import MovesModel
+from rampgame_moves import MovesModel
 from sumo_bridge.scenario import ScenarioConfig
 
 CFG = StrategyConfig()  # k = 0.5, gamma = 2.5, t_g = 1 s, min gap 5 m, speed gain 0.5, v_d = 20, coast 25 steps

@@ -17,7 +17,7 @@ from rclpy.parameter import Parameter
 from conftest import REPO
 from rampgame_bringup.direct import DirectAgents, run_direct
 from sumo_bridge.metrics import MetricsCollector
-from sumo_bridge.moves import MovesModel
+from rampgame_moves import MovesModel
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode

@@ -1,37 +1,16 @@
-"""MOVES fuel by hand, and the run metrics against SUMO's own tripinfo."""
+"""The run metrics against SUMO's own tripinfo and by hand."""
 
 from __future__ import annotations
 
-import numpy as np
 import pytest
 
-from sumo_bridge.metrics import MetricsCollector, tripinfo_summary
-from sumo_bridge.moves import FUEL_PER_CO2, METERS_PER_MILE, MovesModel
 from rampgame_bringup.report import mean_ci
+from rampgame_moves import MovesModel
 from sumo_bridge.core import BridgeCore
+from sumo_bridge.metrics import MetricsCollector, tripinfo_summary
 from sumo_bridge.scenario import ScenarioConfig
 
 MOVES = MovesModel.load()
-
-
-def test_cruise_at_20_mps_is_mode_23_and_66_g_per_mile():
-    # VSP = (0.156461*20 + 0.002002*400 + 0.000493*8000) / 1.4788 = 5.32 kW/t; 44.7 mph -> mode 23
-    assert MOVES.vsp(np.array([20.0]), np.array([0.0]))[0] == pytest.approx(5.325, abs=0.01)
-    speed = np.full(60, 20.0)
-    assert set(MOVES.operating_modes(speed)) == {23}
-    grams_per_mile = MOVES.fuel_grams(speed) / (20.0 * 60 / METERS_PER_MILE)
-    expected = MOVES.co2_g_per_h[23] / 3600 * FUEL_PER_CO2 * 60 / (1200 / METERS_PER_MILE)
-    assert grams_per_mile == pytest.approx(expected)
-    assert grams_per_mile == pytest.approx(66.1, abs=0.2)  # the data README's sanity figure
-
-
-def test_operating_mode_bins():
-    # idle, braking, low-speed and high-speed bins
-    assert MOVES.operating_modes(np.zeros(5)).tolist() == [1] * 5
-    braking = np.array([20.0, 18.0, 16.0, 14.0])  # -2 m/s^2 = -4.5 mph/s
-    assert MOVES.operating_modes(braking).tolist() == [0, 0, 0, 0]
-    assert MOVES.operating_modes(np.full(3, 8.0)).tolist()[1] in (12, 13)   # 17.9 mph, VSP 1.5
-    assert MOVES.operating_modes(np.full(3, 25.0)).tolist()[1] == 35        # 55.9 mph, VSP 8.9
 
 
 def test_collector_and_tripinfo_agree_within_one_percent(tmp_path):

@@ -11,6 +11,7 @@
   <exec_depend>sumo_bridge</exec_depend>
   <exec_depend>rampgame_msgs</exec_depend>
   <exec_depend>rampgame_wire</exec_depend>
+  <exec_depend>rampgame_moves</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>

@@ -8,7 +8,7 @@ from rampgame_bringup.bag import read_messages
 from rampgame_wire.conversions import StatePairs
 from rampgame_wire.protocol import TOPIC_CAV_STATES, TOPIC_LEGACY_STATES, TOPIC_SCENARIO
 from sumo_bridge.metrics import MetricsCollector
-from sumo_bridge.moves import MovesModel
+from rampgame_moves import MovesModel
 
 
 def metrics_from_bag(bag: Path) -> dict:

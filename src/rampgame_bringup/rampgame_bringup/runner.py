@@ -26,7 +26,7 @@ from rampgame_cav.strategy import StrategyConfig, strategy_factory
 from rampgame_wire.config import flatten
 from sumo_bridge.core import BridgeCore
 from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, MetricsCollector, tripinfo_summary
-from sumo_bridge.moves import MovesModel
+from rampgame_moves import MovesModel
 from sumo_bridge.demand import departures, with_human_driver
 from sumo_bridge.frame import build_frame
 from sumo_bridge.scenario import ScenarioConfig

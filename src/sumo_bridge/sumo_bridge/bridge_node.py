@@ -45,7 +45,7 @@ from rampgame_wire.parameters import config_mapping_from_parameters, declare_con
 from rampgame_wire.records import Command
 from sumo_bridge.core import BridgeCore, DriverInput as DriverInputRecord
 from sumo_bridge.metrics import MetricsCollector
-from sumo_bridge.moves import MovesModel
+from rampgame_moves import MovesModel
 from sumo_bridge.scenario import UNIT_RANGES, ScenarioConfig
 
 FREE_RUN_BURST = 200  # steps advanced per timer tick while no CAV is active

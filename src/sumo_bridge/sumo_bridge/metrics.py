@@ -22,7 +22,7 @@ import numpy as np
 from rampgame_wire.enums import LANE_RAMP, Origin
 
 from sumo_bridge.core import StepData
-from sumo_bridge.moves import METERS_PER_MILE, MovesModel
+from rampgame_moves import METERS_PER_MILE, MovesModel
 
 CLASSES = {Origin.MAINLINE: "mainline", Origin.RAMP: "ramp"}
 STOP_SPEED = 0.1  # m/s

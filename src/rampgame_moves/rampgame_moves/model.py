@@ -1,9 +1,12 @@
-"""Fuel from a 1 Hz speed trace the way the paper did (US EPA MOVES operating-mode binning).
+"""Fuel the way the paper measured it (US EPA MOVES operating-mode binning), for traces and for states.
 
 Rates and road-load coefficients: MOVESTAR (Wang, Wu, Scora, arXiv:2008.04986), shipped in
-``share/sumo_bridge/data/moves``. Method: scaled tractive power per second from speed and
-acceleration (central difference), an operating mode per second, that mode's CO2 rate for one
-second, fuel from the carbon balance of gasoline, divided by the distance in miles.
+``share/rampgame_moves/data``. Method: scaled tractive power from speed and acceleration, an
+operating mode, that mode's CO2 rate, fuel from the carbon balance of gasoline. A 1 Hz speed trace
+(:meth:`MovesModel.fuel_grams`: the run metrics) takes its acceleration by central difference and
+applies MOVES' braking history rule; a state of known speed and acceleration
+(:meth:`MovesModel.fuel_rate`: the game's eco term) has no history, so only the instantaneous
+braking rule applies to it.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ PASSENGER_CAR = 21
 
 def data_dir() -> Path:
     """Folder of the installed MOVES CSV files."""
-    return Path(get_package_share_directory("sumo_bridge")) / "data" / "moves"
+    return Path(get_package_share_directory("rampgame_moves")) / "data"
 
 
 @dataclass(frozen=True)
@@ -57,20 +60,30 @@ class MovesModel:
     def operating_modes(self, speed: np.ndarray) -> np.ndarray:
         """MOVES operating mode of each second of a 1 Hz speed trace (m/s)."""
         accel = np.gradient(speed) if len(speed) > 1 else np.zeros_like(speed)
-        vsp = self.vsp(speed, accel)
-        mph, mphps = speed * MPS_TO_MPH, accel * MPS_TO_MPH
-        modes = np.empty(len(speed), dtype=np.int64)
-        low = np.digitize(vsp, [0, 3, 6, 9, 12])                  # 11..16
-        mid = np.digitize(vsp, [0, 3, 6, 9, 12, 18, 24, 30])      # 21..25, 27..30
-        high = np.digitize(vsp, [6, 12, 18, 24, 30])              # 33, 35, 37..40
-        modes[:] = np.where(mph < 25, 11 + low, np.where(mph < 50, _MID_MODES[mid], _HIGH_MODES[high]))
-        modes[(mph >= -1) & (mph < 1)] = 1
-        hard = mphps <= -2.0
+        modes = self._modes(speed, accel)
+        mphps = accel * MPS_TO_MPH
         sustained = np.zeros(len(speed), dtype=bool)
         for i in range(2, len(speed)):
             sustained[i] = mphps[i] < -1 and mphps[i - 1] < -1 and mphps[i - 2] < -1
-        modes[hard | sustained] = 0
+        modes[sustained] = 0
         return modes
+
+    def _modes(self, speed: np.ndarray, accel: np.ndarray) -> np.ndarray:
+        """Operating modes from speed (m/s) and acceleration (m/s^2) alone: every rule but braking history."""
+        vsp = self.vsp(speed, accel)
+        mph, mphps = speed * MPS_TO_MPH, accel * MPS_TO_MPH
+        low = np.digitize(vsp, [0, 3, 6, 9, 12])                  # 11..16
+        mid = np.digitize(vsp, [0, 3, 6, 9, 12, 18, 24, 30])      # 21..25, 27..30
+        high = np.digitize(vsp, [6, 12, 18, 24, 30])              # 33, 35, 37..40
+        modes = np.where(mph < 25, 11 + low, np.where(mph < 50, _MID_MODES[mid], _HIGH_MODES[high]))
+        modes[(mph >= -1) & (mph < 1)] = 1
+        modes[mphps <= -2.0] = 0
+        return modes
+
+    def fuel_rate(self, speed: np.ndarray, accel: np.ndarray) -> np.ndarray:
+        """Fuel (g of gasoline per s) of states of known speed (m/s) and acceleration (m/s^2)."""
+        modes = self._modes(np.asarray(speed, float), np.asarray(accel, float))
+        return np.array([self.co2_g_per_h[m] for m in modes.tolist()]) / 3600.0 * FUEL_PER_CO2
 
     def co2_grams(self, speed: np.ndarray) -> float:
         """CO2 (g) of a 1 Hz speed trace."""
