@@ -21,6 +21,7 @@
       speed_floor: 1.0
       d2e_mode: "predicted"
       legacy_competitor_model: "complementary"
+      eco_weight: 0.0
       lane_change_min_gap: 5.0
       lane_change_time_gap: 0.5
       lane_change_min_ttc: 4.0

@@ -1,16 +1,24 @@
-"""Module 4, the cost functions of the game (paper, Eq. 3-8).
+"""Module 4, the cost functions of the game (paper, Eq. 3-8, and the optional eco term).
 
 Every action (lead or follow) is evaluated on the state predicted ``cost_horizon`` seconds
 ahead with constant accelerations (:func:`predicted`): the ego with the action's
 acceleration, the competitor with the acceleration it is assumed to have in the
 complementary role. The equation functions take those predicted values as plain floats.
+The eco term (the paper's future work, docs/algorithm.md) prices an action's fuel over the same
+horizon with the MOVES rates the run metrics use (:func:`predicted_fuel`, :func:`eco`).
 """
 
 from __future__ import annotations
 
 import math
+from functools import lru_cache
+
+import numpy as np
+from rampgame_moves import MovesModel
 
 from rampgame_cav.strategy.config import StrategyConfig
+
+ECO_SAMPLES = 5  # instants of the horizon at which the fuel rate is taken (trapezoid rule)
 
 
 def predicted(s: float, speed: float, acceleration: float, horizon: float) -> tuple[float, float]:
@@ -61,11 +69,34 @@ def mobility(config: StrategyConfig, speed_now: float, speed_after: float) -> fl
     return (1.0 - math.tanh((speed_after - speed_now) / max(speed_now, config.speed_floor))) / 2.0
 
 
-def cost_mainline(risk: float, mobility_term: float) -> float:
-    """Eq. 7: ``Cost^ML = risk_1 + Mobility``."""
-    return risk + mobility_term
+@lru_cache(maxsize=1)
+def passenger_car() -> MovesModel:
+    """The MOVES passenger car (source type 21), the vehicle the run metrics price every trip as."""
+    return MovesModel.load()
 
 
-def cost_ramp(risk: float, d2e: float, mobility_term: float) -> float:
-    """Eq. 8: ``Cost^Ramp = (risk_1 + risk_d2e) / 2 + Mobility``."""
-    return (risk + d2e) / 2.0 + mobility_term
+def predicted_fuel(model: MovesModel, speed: float, acceleration: float, horizon: float) -> float:
+    """Fuel (g) over ``horizon`` s from ``speed`` at constant ``acceleration`` (standing still once stopped):
+    the trapezoid rule on the MOVES rate at ECO_SAMPLES evenly spaced instants."""
+    t = np.linspace(0.0, horizon, ECO_SAMPLES)
+    v = speed + acceleration * t
+    moving = v > 0.0
+    rate = model.fuel_rate(np.where(moving, v, 0.0), np.where(moving, acceleration, 0.0))
+    return float(np.trapezoid(rate, t))
+
+
+def eco(fuel_action: float, fuel_steady: float) -> float:
+    """The eco term: ``(1 + tanh((F_a - F_0) / F_0)) / 2`` in [0, 1], ``F_a`` the action's predicted fuel and
+    ``F_0`` (> 0: MOVES idles too) that of holding the present speed over the same horizon; 0.5 for an
+    action that burns as much as steady driving, as Eq. 6 is for one that keeps the speed."""
+    return (1.0 + math.tanh((fuel_action - fuel_steady) / fuel_steady)) / 2.0
+
+
+def cost_mainline(risk: float, mobility_term: float, weighted_eco: float = 0.0) -> float:
+    """Eq. 7: ``Cost^ML = risk_1 + Mobility`` (+ ``w_eco * Eco``, 0 in the paper's game)."""
+    return risk + mobility_term + weighted_eco
+
+
+def cost_ramp(risk: float, d2e: float, mobility_term: float, weighted_eco: float = 0.0) -> float:
+    """Eq. 8: ``Cost^Ramp = (risk_1 + risk_d2e) / 2 + Mobility`` (+ ``w_eco * Eco``, 0 in the paper's game)."""
+    return (risk + d2e) / 2.0 + mobility_term + weighted_eco

@@ -13,7 +13,8 @@ from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.conflict import find_conflicts, is_game_pair, is_unmerged_ramp, plays_merging_games
 from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_acceleration,
                                              speed_tracking_acceleration, stop_before_acceleration)
-from rampgame_cav.strategy.costs import cost_mainline, cost_ramp, mobility, predicted, risk_1, risk_d2e
+from rampgame_cav.strategy.costs import (cost_mainline, cost_ramp, eco, mobility, passenger_car, predicted,
+                                         predicted_fuel, risk_1, risk_d2e)
 from rampgame_cav.strategy.game import UNREACHABLE_COST, solve_cooperative, solve_non_cooperative
 from rampgame_cav.strategy.lanes import is_lane_change_safe, neighbours
 from rampgame_cav.strategy.model import (Decision, Detection, EgoState, GameRecord, Observation, OutgoingV2V,
@@ -207,12 +208,18 @@ class GameTheoryStrategy:
         risk_follow = risk_1(cfg, competitor_leading[0], competitor_leading[1], competitor.length, *ego_following)
         mobility_lead = mobility(cfg, ego.speed, ego_leading[1])
         mobility_follow = mobility(cfg, ego.speed, ego_following[1])
+        eco_lead = eco_follow = 0.0
+        if cfg.eco_weight > 0:
+            moves = passenger_car()
+            steady = predicted_fuel(moves, ego.speed, 0.0, horizon)
+            eco_lead = cfg.eco_weight * eco(predicted_fuel(moves, ego.speed, a_lead, horizon), steady)
+            eco_follow = cfg.eco_weight * eco(predicted_fuel(moves, ego.speed, a_follow, horizon), steady)
         # the ramp vehicle of the pair can only lead if it still fits min_gap ahead of the other one before the
         # end of the merging zone; otherwise that order is unreachable (a stand-off at the end of the zone)
         last_front = zone_end - cfg.zone_end_margin
         if ego.lane != LANE_RAMP:
-            cost_lead = cost_mainline(risk_lead, mobility_lead)
-            cost_follow = cost_mainline(risk_follow, mobility_follow)
+            cost_lead = cost_mainline(risk_lead, mobility_lead, eco_lead)
+            cost_follow = cost_mainline(risk_follow, mobility_follow, eco_follow)
             if competitor.lane == LANE_RAMP and ego_following[0] + competitor.length + cfg.min_gap > last_front:
                 cost_follow = UNREACHABLE_COST
             return cost_lead, cost_follow
@@ -221,8 +228,8 @@ class GameTheoryStrategy:
             d2e_follow = risk_d2e(cfg, *ego_following, zone_end)
         else:
             d2e_lead = d2e_follow = risk_d2e(cfg, ego.s, ego.speed, zone_end)
-        cost_lead, cost_follow = cost_ramp(risk_lead, d2e_lead, mobility_lead), cost_ramp(risk_follow, d2e_follow,
-                                                                                          mobility_follow)
+        cost_lead = cost_ramp(risk_lead, d2e_lead, mobility_lead, eco_lead)
+        cost_follow = cost_ramp(risk_follow, d2e_follow, mobility_follow, eco_follow)
         if competitor_following[0] + ego.length + cfg.min_gap > last_front:
             cost_lead = UNREACHABLE_COST
         return cost_lead, cost_follow
