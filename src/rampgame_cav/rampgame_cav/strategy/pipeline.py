@@ -17,8 +17,8 @@ from rampgame_cav.strategy.costs import (cost_mainline, cost_ramp, eco, mobility
                                          predicted_fuel, risk_1, risk_d2e)
 from rampgame_cav.strategy.game import UNREACHABLE_COST, solve_cooperative, solve_non_cooperative
 from rampgame_cav.strategy.lanes import is_lane_change_safe, neighbours
-from rampgame_cav.strategy.model import (Decision, Detection, EgoState, GameRecord, Observation, OutgoingV2V,
-                                         V2VMessage)
+from rampgame_cav.strategy.model import (Decision, Detection, EgoState, GameRecord, Geometry, Observation,
+                                         OutgoingV2V, V2VMessage)
 from rampgame_cav.strategy.players import PlayerKind, PlayerRegistry
 from rampgame_cav.strategy.tracking import TrackMemory
 from rampgame_wire.enums import LANE_RAMP, GameType, Role, V2VKind
@@ -99,23 +99,25 @@ class GameTheoryStrategy:
                 self.players.record_sent(competitor.track_id, step, ego.s, cost_lead, cost_follow)
         outgoing.extend(_responses(observation.v2v, playing))
 
-        # Module 6: merge when the gap is safe, otherwise do not run past the end of the zone
-        # (in the acceleration lane the ego signals its merge until it makes it)
-        target_lane = signal_lane = None
-        if is_unmerged_ramp(ego.lane, ego.s, geometry):
-            zone_end_braking = stop_before_acceleration(cfg, ego.speed, geometry.merge_zone_length - ego.s)
-            committing = zone_end_braking != math.inf
-            if ego.s >= 0.0 and self._confirmed_safe(step, ego, detections, 0, committing):
-                target_lane = 0
-                acceleration = min(acceleration, self._lane_acceleration(ego, detections, 0))
-            else:
-                signal_lane = 0 if ego.s >= 0.0 else None
-                acceleration = min(acceleration, zone_end_braking)
+        acceleration, target_lane, signal_lane = self._merge(step, ego, detections, geometry, acceleration)
         role = Role.FREE
         if games:
             role = Role.FOLLOWER if any(g.role == Role.FOLLOWER for g in games) else Role.LEADER
         return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), tuple(games),
                         signal_lane)
+
+    def _merge(self, step: int, ego: EgoState, detections: tuple[Detection, ...], geometry: Geometry,
+               acceleration: float) -> tuple[float, int | None, int | None]:
+        """Module 6 for an unmerged ramp ego: merge when the gap is safe, otherwise do not run past the end of
+        the zone (in the acceleration lane the ego signals its merge until it makes it). Returns the
+        acceleration, the lane to change into and the lane signalled (None: none)."""
+        if not is_unmerged_ramp(ego.lane, ego.s, geometry):
+            return acceleration, None, None
+        zone_end_braking = stop_before_acceleration(self.config, ego.speed, geometry.merge_zone_length - ego.s)
+        committing = zone_end_braking != math.inf
+        if ego.s >= 0.0 and self._confirmed_safe(step, ego, detections, 0, committing):
+            return min(acceleration, self._lane_acceleration(ego, detections, 0)), 0, None
+        return min(acceleration, zone_end_braking), None, 0 if ego.s >= 0.0 else None
 
     def observe(self, step: int, lane: int, v2v: tuple[V2VMessage, ...]) -> None:
         """The bookkeeping of every step, whatever is decided: the ego's lane changes and its V2V memory."""

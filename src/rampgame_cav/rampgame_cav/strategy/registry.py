@@ -1,18 +1,34 @@
-"""Merging strategies by name: the built-in ones, or any class by import path.
+"""Merging strategies by name: the built-in ones, presets of them, or any class by import path.
 
-Plug in another strategy by name (``"game_theory"``) or by import path
+Plug in another strategy by name (``"game_theory"``, ``"fifo"``) or by import path
 (``"my_package.my_module:MyStrategy"``, a class taking a :class:`StrategyConfig`) without
-touching the nodes or the bridge.
+touching the nodes or the bridge. A preset (``"game_theory_eco"``) is a built-in strategy with
+some of its parameters set, so a sweep can put it beside the others by name.
 """
 
 from __future__ import annotations
 
+import dataclasses
 import importlib
 
+from rampgame_cav.strategy.fifo import FifoStrategy
+from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_cav.strategy.pipeline import GameTheoryStrategy
 
-BUILTIN_STRATEGIES: dict[str, StrategyFactory] = {GameTheoryStrategy.name: GameTheoryStrategy}
+BUILTIN_STRATEGIES: dict[str, StrategyFactory] = {GameTheoryStrategy.name: GameTheoryStrategy,
+                                                  FifoStrategy.name: FifoStrategy}
+# preset -> (strategy, parameters set on top of the configured ones); eco_weight 1: docs/algorithm.md #20
+STRATEGY_PRESETS: dict[str, tuple[str, dict[str, object]]] = {"game_theory_eco": ("game_theory", {"eco_weight": 1.0})}
+
+
+def resolve_preset(name: str, config: StrategyConfig) -> tuple[str, StrategyConfig]:
+    """The strategy a name runs and its parameters: a preset's strategy with its values set on ``config``, any
+    other name as it is with ``config``."""
+    if name not in STRATEGY_PRESETS:
+        return name, config
+    strategy, values = STRATEGY_PRESETS[name]
+    return strategy, dataclasses.replace(config, **values)
 
 
 def strategy_factory(name: str) -> StrategyFactory:
