@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import csv
+import json
 import os
 import subprocess
 import time
@@ -98,3 +99,26 @@ def test_a_terminated_sweep_stops_its_runs_and_starts_no_more(tmp_path):
     left = subprocess.run(["pgrep", "-f", f"--out {out}/runs/"], capture_output=True, text=True).stdout.split()
     assert not left, "runs outlived their sweep"
     assert len(list(out.glob("runs/*"))) == 2  # no run started after the signal
+
+
+def test_two_strategies_side_by_side_on_one_baseline(tmp_path):
+    out = tmp_path / "sweep"
+    done = _sweep("--demands", "3400", "--penetrations", "0,1", "--duration", "20", "--mode", "direct", "--jobs", "2",
+                  "--strategies", "game_theory_eco,fifo", "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    rows = list(csv.DictReader(open(out / "results.csv")))
+    assert [(r["strategy"], r["penetration"]) for r in rows] == [("", "0.0"), ("game_theory_eco", "1.0"),
+                                                                 ("fifo", "1.0")]
+    assert all(r["status"] == "ok" and r["collisions"] == "0" for r in rows)
+    eco = json.loads((out / "runs" / "game_theory_eco" / "d3400_p1_s1" / "metrics.json").read_text())
+    assert eco["strategy"] == "game_theory" and eco["strategy_parameters"]["eco_weight"] == 1.0
+    fifo = json.loads((out / "runs" / "fifo" / "d3400_p1_s1" / "metrics.json").read_text())
+    assert fifo["strategy"] == "fifo" and fifo["strategy_parameters"]["eco_weight"] == 0.0
+    assert (out / "runs" / "no_cavs" / "d3400_p0_s1" / "metrics.json").exists()
+    report = (out / "report.md").read_text()
+    assert "## Strategies side by side" in report
+    assert "| 3400 | 100% | game_theory_eco |" in report and "| 3400 | 100% | fifo |" in report
+    assert (out / "strategies.png").stat().st_size > 10_000
+    twice = _sweep("--demands", "3400", "--penetrations", "0,1", "--duration", "20", "--mode", "direct",
+                   "--strategies", "fifo,fifo", "--out", str(out))
+    assert twice.returncode == 2 and "twice" in twice.stderr

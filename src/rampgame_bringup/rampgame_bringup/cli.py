@@ -16,6 +16,7 @@ from typing import TypeVar
 
 from rampgame_bringup.runner import GRAPHS, MODES, RunConfig, run_direct_mode, run_ros_mode
 from rampgame_cav.strategy import StrategyConfig
+from rampgame_cav.strategy.registry import resolve_preset
 from sumo_bridge.scenario import ScenarioConfig
 
 T = TypeVar("T")
@@ -47,7 +48,8 @@ def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
                         "direct: bridge core and agents in this process (default ros)")
     parser.add_argument("--duration", type=float, default=1800.0, help="demand window, s (default 1800)")
     parser.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
-    parser.add_argument("--strategy", default="game_theory", help="strategy name or package.module:Class "
+    parser.add_argument("--strategy", default="game_theory", help="strategy: game_theory, fifo, the preset "
+                        "game_theory_eco (game_theory with strategy.eco_weight 1) or package.module:Class "
                         "(default game_theory)")
     parser.add_argument("--strategy-config", type=Path, help="strategy parameter YAML (default: the paper's "
                         "Table 3 and docs/algorithm.md)")
@@ -59,12 +61,15 @@ def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
                         "/game_markers (recorded in the bag)")
 
 
-def _config_from(args: argparse.Namespace, demand: float, penetration: float, seed: int, out: Path) -> RunConfig:
-    """The run the options describe: the scenario and strategy files read once, this cell's values applied."""
+def _config_from(args: argparse.Namespace, demand: float, penetration: float, seed: int, out: Path,
+                 strategy_name: str | None = None) -> RunConfig:
+    """The run the options describe (with ``strategy_name`` instead of ``--strategy`` if given): the scenario
+    and strategy files read once, this cell's values applied."""
     scenario = ScenarioConfig.from_yaml(args.config) if args.config else None
     strategy = StrategyConfig.from_yaml(args.strategy_config) if args.strategy_config else StrategyConfig()
+    strategy_name, strategy = resolve_preset(strategy_name or args.strategy, strategy)
     return RunConfig.cell(demand, penetration, seed, out, args.duration, scenario, strategy=strategy,
-                          strategy_name=args.strategy, mode=args.mode, bag=getattr(args, "bag", None),
+                          strategy_name=strategy_name, mode=args.mode, bag=getattr(args, "bag", None),
                           fleets=args.fleets, graph=args.graph, markers=args.markers,
                           dashboard=getattr(args, "dashboard", False))
 
@@ -117,18 +122,28 @@ def _ints(text: str) -> tuple[int, ...]:
         raise argparse.ArgumentTypeError(f"expected comma-separated integers, got {text!r}") from error
 
 
+def _names(text: str) -> tuple[str, ...]:
+    return tuple(v.strip() for v in text.split(",") if v.strip())
+
+
 def _sweep(args: argparse.Namespace) -> int:
     from rampgame_bringup.report import write_report
     from rampgame_bringup.sweep import SweepSpec, run_sweep
 
-    base = _config_from(args, args.demands[0] if args.demands else 1400.0, 0.0, 1, args.out)
-    for demand in args.demands:
-        base.for_cell(demand, 0.0, 1, args.out).validate()
-    for penetration in args.penetrations:
-        base.for_cell(base.scenario.demand.flow_veh_per_h, penetration, 1, args.out).validate()
+    names = args.strategies or (args.strategy,)
+    if len(set(names)) < len(names):
+        raise ValueError(f"--strategies names a strategy twice: {','.join(names)}")
+    bases = {name: _config_from(args, args.demands[0] if args.demands else 1400.0, 0.0, 1, args.out, name)
+             for name in names}
+    for base in bases.values():
+        for demand in args.demands:
+            base.for_cell(demand, 0.0, 1, args.out).validate()
+        for penetration in args.penetrations:
+            base.for_cell(base.scenario.demand.flow_veh_per_h, penetration, 1, args.out).validate()
     if args.jobs < 1:
         raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
-    spec = SweepSpec(base, args.demands, args.penetrations, args.seeds, args.out, args.jobs, args.force, args.cluster)
+    spec = SweepSpec(bases, args.demands, args.penetrations, args.seeds, args.out, args.jobs, args.force,
+                     args.cluster)
     rows = run_sweep(spec)
     report = write_report(args.out)
     print(report.read_text())
@@ -229,6 +244,9 @@ def build_parser() -> argparse.ArgumentParser:
                             "workers run in a sourced workspace and see --out at the same path (docs/cluster.md); "
                             "--jobs is then unused (default: local processes)")
     sweep.add_argument("--force", action="store_true", help="re-run finished runs")
+    sweep.add_argument("--strategies", type=_names, default=(), help="comma-separated strategies to compare on the "
+                       "same grid and seeds (e.g. game_theory,game_theory_eco,fifo; each as --strategy takes it, "
+                       "--strategy-config applied to all); the report puts them side by side (default: --strategy)")
     sweep.add_argument("--out", type=Path, required=True,
                        help="output folder: runs/, results.csv, report.md, figures; finished runs are kept")
     _add_run_arguments(sweep)

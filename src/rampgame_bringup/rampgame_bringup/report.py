@@ -1,4 +1,5 @@
-"""report.md and the plots from results.csv: Tables 4-5 beside the paper's, safety, figures."""
+"""report.md and the plots from results.csv: Tables 4-5 beside the paper's, safety, figures, and with several
+strategies in one sweep, the strategies side by side."""
 
 from __future__ import annotations
 
@@ -89,19 +90,34 @@ def _table(rows: list[dict], quantity: str, paper: dict, unit: str, better: str,
     return lines
 
 
+def strategies_of(rows: list[dict]) -> list[str]:
+    """The strategies of a sweep's runs with CAVs, in the sweep's order (empty for an older results.csv)."""
+    return list(dict.fromkeys(r["strategy"] for r in rows if r["strategy"]))
+
+
+def of_strategy(rows: list[dict], strategy: str) -> list[dict]:
+    """The runs of one strategy and the runs without CAVs (their common baseline)."""
+    return [r for r in rows if r["strategy"] in ("", strategy)]
+
+
 def write_report(out: Path) -> Path:
     """report.md and the PNG figures of a sweep folder."""
-    rows = read_csv(out / "results.csv")
-    demands = sorted({r["demand"] for r in rows}, reverse=True)
-    seeds = sorted({int(r["seed"]) for r in rows})
-    failed = [r for r in rows if r["status"] != "ok"]
+    all_rows = read_csv(out / "results.csv")
+    strategies = strategies_of(all_rows)
+    rows = of_strategy(all_rows, strategies[0]) if strategies else all_rows  # Tables 4-5: the first strategy
+    demands = sorted({r["demand"] for r in all_rows}, reverse=True)
+    seeds = sorted({int(r["seed"]) for r in all_rows})
+    failed = [r for r in all_rows if r["status"] != "ok"]
     wall_file = out / "sweep_wall_time_s.txt"
     lines = ["# rampgame: the paper's experiment", "",
-             f"Runs: {len(rows)} ({len(failed)} failed); seeds {seeds}; mode "
-             f"{sorted({r['mode'] for r in rows if r['status'] == 'ok'})}.",
+             f"Strategies: {', '.join(strategies) or 'n/a'}" + (f" (Tables 4-5 and the figures: {strategies[0]}; "
+                                                                "all of them side by side at the end)"
+                                                                if len(strategies) > 1 else "") + ".",
+             f"Runs: {len(all_rows)} ({len(failed)} failed); seeds {seeds}; mode "
+             f"{sorted({r['mode'] for r in all_rows if r['status'] == 'ok'})}.",
              f"Sweep wall time: {wall_file.read_text().strip()} s." if wall_file.exists() else "", "",
              f"SUMO's drivers yield to CAVs that signal a merge (bridge.humans_yield_to_cavs): "
-             f"{sorted({str(r.get('humans_yield_to_cavs', 'n/a')) for r in rows if r['status'] == 'ok'})}.", "",
+             f"{sorted({str(r.get('humans_yield_to_cavs', 'n/a')) for r in all_rows if r['status'] == 'ok'})}.", "",
              "Each cell: ours (the paper's value in brackets); with several seeds, mean ± 95 % CI. "
              "Changes are against our own 0 % baseline (the paper's against its own).", "",
              "## Table 4: average speed (VMT / VHT)", ""]
@@ -111,16 +127,17 @@ def write_report(out: Path) -> Path:
     lines += ["## Fuel, SUMO HBEFA4 (PC_petrol_Euro-4), for comparison", ""]
     lines += _table(rows, "fuel_g_per_mile_hbefa", {}, "g/mile", "lower", demands)
     lines += ["## Safety and health of the runs", "",
-              "| demand | CAVs | seed | collisions (CAV) | teleports | emergency brakes | min TTC s | "
+              "| strategy | demand | CAVs | seed | collisions (CAV) | teleports | emergency brakes | min TTC s | "
               "merged (in zone) | longest zone-end wait s (CAV) | uncommanded lane changes | fallback steps | "
               "rejected | sim s | wall s |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
-    for r in rows:
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+    for r in all_rows:
         if r["status"] != "ok":
-            lines.append(f"| {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | {r['status']}: "
-                         f"see {r['run_dir']}/run.log | | | | | | | | | | |")
+            lines.append(f"| {r['strategy'] or '-'} | {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | "
+                         f"{r['status']}: see {r['run_dir']}/run.log | | | | | | | | | | |")
             continue
-        lines.append(f"| {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | {int(r['collisions'])} "
+        lines.append(f"| {r['strategy'] or '-'} | {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | "
+                     f"{int(r['collisions'])} "
                      f"({int(r['cav_collisions'])}) | {int(r['teleports'])} | {int(r['emergency_brakes'])} | "
                      f"{r['min_ttc_s']:.2f} | {int(r['merged'])} ({int(r['merged_within_zone'])}) | "
                      f"{r['max_zone_end_wait_s']:.1f} ({r['cav_max_zone_end_wait_s']:.1f}) | "
@@ -133,9 +150,70 @@ def write_report(out: Path) -> Path:
     _bars(rows, demands, "fuel_g_per_mile", PAPER_FUEL, "fuel (g/mile, MOVES)", out / "fig5_fuel.png")
     _lines(rows, demands, out / "vs_penetration.png")
     _time_space(rows, demands, out / "time_space.png")
+    if len(strategies) > 1:
+        lines += _comparison(all_rows, strategies, demands)
+        _strategy_bars(all_rows, strategies, demands, out / "strategies.png")
     report = out / "report.md"
     report.write_text("\n".join(lines) + "\n")
     return report
+
+
+COMPARED = (("ramp_avg_speed_mps", "ramp speed m/s", 2), ("mainline_avg_speed_mps", "mainline speed m/s", 2),
+            ("ramp_fuel_g_per_mile", "ramp fuel g/mile", 1), ("mainline_fuel_g_per_mile", "mainline fuel g/mile", 1))
+
+
+def _comparison(rows: list[dict], strategies: list[str], demands: list[float]) -> list[str]:
+    """The strategies side by side per cell: speeds and fuel (mean ± 95 % CI over seeds), the lowest TTC, the
+    share of merges within the zone and the collisions over all seeds."""
+    lines = ["## Strategies side by side", "",
+             "Same traffic, seeds and metrics for each strategy; the 0 % row (no CAVs) is their common baseline. "
+             "Mean ± 95 % CI over seeds; min TTC and collisions over all seeds.", ""]
+    header = "| demand | CAVs | strategy | " + " | ".join(label for _, label, _ in COMPARED) + \
+        " | min TTC s | merged within zone % | collisions |"
+    for demand in demands:
+        lines += [header, "|" + "---|" * (len(COMPARED) + 6)]
+        for penetration in PENETRATIONS:
+            for strategy in strategies if penetration > 0 else [""]:
+                cell = [r for r in rows if r["status"] == "ok" and r["demand"] == demand
+                        and r["penetration"] == penetration and r["strategy"] == strategy]
+                if not cell:
+                    continue
+                stats = [_fmt(*mean_ci([r[column] for r in cell]), digits) for column, _, digits in COMPARED]
+                merged = sum(r["merged"] for r in cell)
+                within = 100 * sum(r["merged_within_zone"] for r in cell) / merged if merged else math.nan
+                lines.append(f"| {demand:g} | {penetration:.0%} | {strategy or '(none)'} | " + " | ".join(stats) +
+                             f" | {min(r['min_ttc_s'] for r in cell):.2f} | {within:.1f} | "
+                             f"{int(sum(r['collisions'] for r in cell))} |")
+        lines.append("")
+    return lines + ["![strategies](strategies.png)", ""]
+
+
+def _strategy_bars(rows: list[dict], strategies: list[str], demands: list[float], path: Path) -> None:
+    """Ramp speed and ramp fuel per demand and penetration, one bar per strategy (95 % CI as error bars)."""
+    fig, axes = plt.subplots(2, len(demands), figsize=(4.5 * len(demands), 7), squeeze=False)
+    width = 0.8 / len(strategies)
+    for col, demand in enumerate(demands):
+        for row_i, (column, label, _) in enumerate(COMPARED[::2]):
+            ax = axes[row_i][col]
+            base, base_ci = mean_ci([r[column] for r in rows if r["status"] == "ok" and r["demand"] == demand
+                                     and r["penetration"] == 0 and not r["strategy"]])
+            if not math.isnan(base):
+                ax.axhspan(base - base_ci, base + base_ci, color="0.85")
+                ax.axhline(base, color="0.4", linewidth=1, label="no CAVs")
+            x = np.arange(len(PENETRATIONS) - 1)
+            for k, strategy in enumerate(strategies):
+                means, ci = zip(*(mean_ci([r[column] for r in of_strategy(rows, strategy) if r["status"] == "ok"
+                                           and r["demand"] == demand and r["penetration"] == p and r["strategy"]])
+                                  for p in PENETRATIONS[1:]))
+                ax.bar(x + (k - (len(strategies) - 1) / 2) * width, means, width * 0.9, yerr=ci, capsize=3,
+                       color=f"C{k}", label=strategy)
+            ax.set_xticks(x, [f"{p:.0%}" for p in PENETRATIONS[1:]])
+            ax.set_title(f"{LEVELS.get(demand, f'{demand:g} veh/h')}: {label}", fontsize=10)
+            ax.grid(axis="y", alpha=0.3)
+    axes[0][0].legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
 
 
 def _bars(rows, demands, quantity, paper, label, path: Path) -> None:

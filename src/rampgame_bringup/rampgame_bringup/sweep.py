@@ -1,4 +1,5 @@
-"""The paper's grid: every (demand, penetration, seed) as a run in a fresh process of its own.
+"""The paper's grid: every (demand, penetration, seed) as a run in a fresh process of its own, for one
+strategy or several side by side (the all-legacy baseline, which runs no strategy, once for all).
 
 Runs go in parallel (``jobs`` local processes, or the workers of a Dask distributed scheduler
 with ``cluster``), each ROS run on a DDS domain of its own; a run that fails is reported with
@@ -27,7 +28,7 @@ from rampgame_bringup.fresh_process import start_run
 from rampgame_bringup.runner import RunConfig
 
 CSV_COLUMNS = [
-    "demand", "penetration", "seed", "status", "ramp_avg_speed_mps", "mainline_avg_speed_mps",
+    "demand", "penetration", "seed", "strategy", "status", "ramp_avg_speed_mps", "mainline_avg_speed_mps",
     "ramp_fuel_g_per_mile", "mainline_fuel_g_per_mile", "ramp_fuel_g_per_mile_hbefa",
     "mainline_fuel_g_per_mile_hbefa", "ramp_travel_time_s", "mainline_travel_time_s",
     "ramp_tripinfo_avg_speed_mps", "mainline_tripinfo_avg_speed_mps", "ramp_stops_per_vehicle",
@@ -40,10 +41,24 @@ CLUSTER_CONNECT_TIMEOUT_S = 10  # s to reach the scheduler
 
 
 @dataclass(frozen=True)
-class SweepSpec:
-    """A grid of runs: ``base`` at every (demand, penetration, seed)."""
+class Cell:
+    """One run of a sweep: a strategy ("" without CAVs) at a demand, penetration and seed."""
 
-    base: RunConfig
+    strategy: str
+    demand: float
+    penetration: float
+    seed: int
+
+
+@dataclass(frozen=True)
+class SweepSpec:
+    """A grid of runs: each strategy's base configuration at every (demand, penetration, seed).
+
+    ``bases`` maps a strategy's name (as the user gave it: a preset keeps its name) to its base run; the
+    first is the reference of the report's Tables 4-5. Runs without CAVs run no strategy: once, with the first.
+    """
+
+    bases: dict[str, RunConfig]
     demands: tuple[float, ...]
     penetrations: tuple[float, ...]
     seeds: tuple[int, ...]
@@ -52,22 +67,32 @@ class SweepSpec:
     force: bool = False
     cluster: str | None = None  # address of a Dask scheduler (tcp://host:port); None: local processes
 
-    def cells(self) -> list[tuple[float, float, int]]:
+    def cells(self) -> list[Cell]:
         """Every run of the grid, slowest (congested, many CAVs) first for a better ETA."""
-        grid = itertools.product(self.demands, self.penetrations, self.seeds)
-        return sorted(grid, key=lambda c: (-c[0], -c[1], c[2]))
+        names = list(self.bases)
+        grid = [Cell(name if penetration > 0 else "", demand, penetration, seed)
+                for demand, penetration, seed in itertools.product(self.demands, self.penetrations, self.seeds)
+                for name in (names if penetration > 0 else names[:1])]
+        return sorted(grid, key=lambda c: (-c.demand, -c.penetration, c.seed, names.index(c.strategy or names[0])))
+
+    def base_of(self, cell: Cell) -> RunConfig:
+        """The base run of a cell's strategy (the first strategy's for a run without CAVs)."""
+        return self.bases[cell.strategy or next(iter(self.bases))]
+
+    def folder_of(self, cell: Cell) -> Path:
+        """Folder of one run: ``runs/d…_p…_s…``, under the strategy's name when several are compared."""
+        name = f"d{cell.demand:g}_p{cell.penetration:g}_s{cell.seed}"
+        if len(self.bases) > 1:
+            return self.out / "runs" / (cell.strategy or "no_cavs") / name
+        return self.out / "runs" / name
 
 
-def run_dir(out: Path, demand: float, penetration: float, seed: int) -> Path:
-    """Folder of one run."""
-    return out / "runs" / f"d{demand:g}_p{penetration:g}_s{seed}"
-
-
-def row_of(metrics: dict, demand: float, penetration: float, seed: int, folder: Path) -> dict:
+def row_of(metrics: dict, cell: Cell, folder: Path) -> dict:
     """One results.csv row from a metrics.json document."""
     r, m = metrics["ramp"], metrics["mainline"]
     return {
-        "demand": demand, "penetration": penetration, "seed": seed, "status": "ok",
+        "demand": cell.demand, "penetration": cell.penetration, "seed": cell.seed, "strategy": cell.strategy,
+        "status": "ok",
         "ramp_avg_speed_mps": r["avg_speed_mps"], "mainline_avg_speed_mps": m["avg_speed_mps"],
         "ramp_fuel_g_per_mile": r["fuel_g_per_mile"], "mainline_fuel_g_per_mile": m["fuel_g_per_mile"],
         "ramp_fuel_g_per_mile_hbefa": r["fuel_g_per_mile_hbefa"],
@@ -95,23 +120,22 @@ def row_of(metrics: dict, demand: float, penetration: float, seed: int, folder: 
 _RUNNING: set[subprocess.Popen] = set()  # the runs in progress, stopped with the sweep
 
 
-def _one(spec: SweepSpec, cell: tuple[float, float, int]) -> dict:
-    demand, penetration, seed = cell
-    folder = run_dir(spec.out, demand, penetration, seed)
+def _one(spec: SweepSpec, cell: Cell) -> dict:
+    folder = spec.folder_of(cell)
     metrics_file = folder / "metrics.json"
     if not (metrics_file.exists() and not spec.force):
         folder.mkdir(parents=True, exist_ok=True)
         with open(folder / "run.log", "w") as log:
-            process = start_run(spec.base.for_cell(demand, penetration, seed, folder), log)
+            process = start_run(spec.base_of(cell).for_cell(cell.demand, cell.penetration, cell.seed, folder), log)
             _RUNNING.add(process)
             try:
                 code = process.wait()
             finally:
                 _RUNNING.discard(process)
         if code != 0 or not metrics_file.exists():
-            return {"demand": demand, "penetration": penetration, "seed": seed, "status": f"failed ({code})",
-                    "run_dir": str(folder)}
-    return row_of(json.loads(metrics_file.read_text()), demand, penetration, seed, folder)
+            return {"demand": cell.demand, "penetration": cell.penetration, "seed": cell.seed,
+                    "strategy": cell.strategy, "status": f"failed ({code})", "run_dir": str(folder)}
+    return row_of(json.loads(metrics_file.read_text()), cell, folder)
 
 
 def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
@@ -123,7 +147,8 @@ def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
         _run_on_cluster(spec, cells, rows, start, progress)
     else:
         _run_locally(spec, cells, rows, start, progress)
-    rows.sort(key=lambda r: (r["demand"], r["penetration"], r["seed"]))
+    names = list(spec.bases)
+    rows.sort(key=lambda r: (r["demand"], r["penetration"], names.index(r["strategy"] or names[0]), r["seed"]))
     write_csv(spec.out / "results.csv", rows)
     (spec.out / "sweep_wall_time_s.txt").write_text(f"{time.monotonic() - start:.1f}\n")
     return rows
@@ -154,7 +179,8 @@ def _run_on_cluster(spec: SweepSpec, cells: list, rows: list[dict], start: float
         raise ValueError(f"no Dask scheduler reachable at {spec.cluster}: {error}") from error
     with client:
         print(f"cluster {spec.cluster}: {len(client.scheduler_info()['workers'])} workers", file=progress, flush=True)
-        futures = [client.submit(_one, spec, cell, key=f"rampgame-run-{run_dir(spec.out, *cell).name}", pure=False)
+        futures = [client.submit(_one, spec, cell, pure=False,
+                                 key="rampgame-run-" + "-".join(spec.folder_of(cell).relative_to(spec.out).parts[1:]))
                    for cell in cells]
         try:
             _collect(completed_on_cluster(futures), rows, len(cells), start, progress)
@@ -172,7 +198,8 @@ def _collect(completed: Iterable, rows: list[dict], total: int, start: float, pr
         eta = elapsed / done * (total - done)
         bar = "#" * round(30 * done / total)
         status = row["status"] if row["status"] != "ok" else f"ramp {row['ramp_avg_speed_mps']:.2f} m/s"
-        print(f"[{bar:<30}] {done}/{total} d={row['demand']:g} p={row['penetration']:g} "
+        strategy = f" {row['strategy']}" if row["strategy"] else ""
+        print(f"[{bar:<30}] {done}/{total}{strategy} d={row['demand']:g} p={row['penetration']:g} "
               f"s={row['seed']}: {status}; elapsed {elapsed:.0f} s, ETA {eta:.0f} s", file=progress, flush=True)
         if row["status"] != "ok":
             print(f"  run failed, log: {row['run_dir']}/run.log", file=progress, flush=True)
@@ -189,11 +216,13 @@ def write_csv(path: Path, rows: list[dict]) -> None:
 
 
 def read_csv(path: Path) -> list[dict]:
-    """Rows of a results.csv (numbers parsed)."""
-    def parse(value: str):
+    """Rows of a results.csv (numbers parsed; ``strategy`` "" where an older file has no such column)."""
+    def parse(key: str, value: str):
+        if key == "strategy":
+            return value
         try:
             return float(value)
         except ValueError:
             return value
     with open(path, newline="") as f:
-        return [{k: parse(v) for k, v in row.items()} for row in csv.DictReader(f)]
+        return [{"strategy": "", **{k: parse(k, v) for k, v in row.items()}} for row in csv.DictReader(f)]
