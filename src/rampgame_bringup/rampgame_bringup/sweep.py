@@ -162,7 +162,9 @@ def _run_locally(spec: SweepSpec, cells: list, rows: list[dict], start: float, p
         except KeyboardInterrupt:  # Ctrl-C, SIGTERM, SIGHUP: no new run starts, the running ones are stopped
             pool.shutdown(wait=False, cancel_futures=True)
             for process in list(_RUNNING):
-                process.send_signal(signal.SIGINT)  # rampgame run stops its graph on SIGINT
+                # rampgame run stops its graph on SIGTERM as on Ctrl-C; SIGINT would not reach a run that
+                # inherited SIGINT ignored (a sweep started in the background of a non-interactive shell)
+                process.send_signal(signal.SIGTERM)
             for process in list(_RUNNING):
                 process.wait()
             raise

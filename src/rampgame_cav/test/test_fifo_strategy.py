@@ -78,3 +78,15 @@ def test_a_faster_mainline_cav_behind_goes_first_when_it_arrives_first(strategy,
     assert all(v.lane == 0 for v in world.vehicles)
     assert max(world.vehicles, key=lambda v: v.s).vehicle_id == first
     assert min_gap >= config.lane_change_min_gap
+
+
+def test_with_a_free_left_lane_the_mainline_cav_avoids_the_conflict_instead():
+    # the same pair on a two-lane mainline: module 2 moves the mainline CAV to lane 1, as in the game strategy
+    vehicles = [Vehicle("ramp.0", Origin.RAMP, LANE_RAMP, -60.0, 12.0, True),
+                Vehicle("main.0", Origin.MAINLINE, 0, -80.0, 20.0, True)]
+    config = StrategyConfig()
+    for v in vehicles:
+        v.strategy = FifoStrategy(config)
+    world = World(vehicles, config=config, geometry=Geometry())
+    world.run(20.0)
+    assert (world.by_id("main.0").lane, world.by_id("ramp.0").lane) == (1, 0)

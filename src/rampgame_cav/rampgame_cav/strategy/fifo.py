@@ -9,15 +9,16 @@ already is that projection, Figure 2 of the paper) and ordered by their projecte
 ``-s / v`` at the present speed upstream of it, and by position once past it (those arrived first).
 Each CAV where merges happen follows, with the consensus law of Eq. 1, the nearest vehicle of the
 other merging lane that arrives before it (its *virtual leader*), as well as its own lane's
-leader. A ramp CAV merges with the same gap test, zone-end braking and signal as the game-theory
-strategy (module 6). Everything but modules 1-5 is :class:`GameTheoryStrategy`'s: perception
-(track memory), car following, lane changes, the end of the zone; the mainline CAVs do not change
-lanes to avoid conflicts (module 2 is the game strategy's), and no V2V is sent or answered.
+leader. Only the merging order differs from the game-theory strategy (modules 3-5); the rest is
+:class:`GameTheoryStrategy`'s: perception (track memory), conflict prediction (Eq. 2) and conflict
+avoidance (a right-lane CAV with a conflict moves to the left lane when that is safe, module 2),
+car following, the ramp CAV's merge with its gap test, zone-end braking and signal (module 6). No
+V2V is sent or answered: the order needs none.
 """
 
 from __future__ import annotations
 
-from rampgame_cav.strategy.conflict import is_game_pair, plays_merging_games
+from rampgame_cav.strategy.conflict import find_conflicts, is_game_pair, plays_merging_games
 from rampgame_cav.strategy.consensus import clamp_acceleration, consensus_acceleration
 from rampgame_cav.strategy.model import Decision, Detection, EgoState, Geometry, Observation
 from rampgame_cav.strategy.pipeline import GameTheoryStrategy
@@ -52,12 +53,17 @@ class FifoStrategy(GameTheoryStrategy):
     name = "fifo"
 
     def decide_tracked(self, observation: Observation, detections: tuple[Detection, ...]) -> Decision:
-        """Follow the own lane's leader and the virtual leader, merge when the gap is safe (module 6)."""
+        """Avoid a conflict by a lane change if possible (module 2), else follow the own lane's leader and the
+        virtual leader; merge when the gap is safe (module 6)."""
         cfg, ego, geometry, step = self.config, observation.ego, observation.geometry, observation.step
         self.observe(step, ego.lane, observation.v2v)
         acceleration = self._lane_acceleration(ego, detections, ego.lane)
         role = Role.FREE
         if plays_merging_games(ego, geometry):
+            avoiding = self._avoidance(step, ego, detections, geometry, acceleration) \
+                if find_conflicts(cfg, ego, detections, geometry) else None
+            if avoiding is not None:
+                return Decision(clamp_acceleration(cfg, avoiding), target_lane=1)
             leader = virtual_leader(ego, detections, geometry, cfg.speed_floor)
             role = Role.LEADER
             if leader is not None:

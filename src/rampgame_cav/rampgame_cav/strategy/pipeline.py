@@ -78,10 +78,10 @@ class GameTheoryStrategy:
                     playing.add(message.sender)
 
         # Module 2: conflict avoidance, a mainline vehicle changes lanes instead of playing
-        if competitors and ego.lane == 0 and geometry.mainline_lanes >= 2 \
-                and self._confirmed_safe(step, ego, detections, 1):
-            a = min(base, self._lane_acceleration(ego, detections, 1))
-            return Decision(clamp_acceleration(cfg, a), target_lane=1, outgoing=_responses(observation.v2v, set()))
+        avoiding = self._avoidance(step, ego, detections, geometry, base) if competitors else None
+        if avoiding is not None:
+            return Decision(clamp_acceleration(cfg, avoiding), target_lane=1,
+                            outgoing=_responses(observation.v2v, set()))
 
         # Modules 3-5: identify each player, form and solve its game
         acceleration = base
@@ -105,6 +105,14 @@ class GameTheoryStrategy:
             role = Role.FOLLOWER if any(g.role == Role.FOLLOWER for g in games) else Role.LEADER
         return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), tuple(games),
                         signal_lane)
+
+    def _avoidance(self, step: int, ego: EgoState, detections: tuple[Detection, ...], geometry: Geometry,
+                   base: float) -> float | None:
+        """Module 2 for an ego with a conflict: in the right lane with a lane to its left, change into it once
+        that is confirmed safe. Returns the acceleration for the change, or None (no change now)."""
+        if ego.lane == 0 and geometry.mainline_lanes >= 2 and self._confirmed_safe(step, ego, detections, 1):
+            return min(base, self._lane_acceleration(ego, detections, 1))
+        return None
 
     def _merge(self, step: int, ego: EgoState, detections: tuple[Detection, ...], geometry: Geometry,
                acceleration: float) -> tuple[float, int | None, int | None]:
