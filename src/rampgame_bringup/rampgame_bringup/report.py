@@ -100,6 +100,12 @@ def of_strategy(rows: list[dict], strategy: str) -> list[dict]:
     return [r for r in rows if r["strategy"] in ("", strategy)]
 
 
+def cell_runs(rows: list[dict], demand: float, penetration: float, strategy: str) -> list[dict]:
+    """The successful runs of one cell of one strategy ("": the runs without CAVs)."""
+    return [r for r in rows if r["status"] == "ok" and r["demand"] == demand and r["penetration"] == penetration
+            and r["strategy"] == strategy]
+
+
 def write_report(out: Path) -> Path:
     """report.md and the PNG figures of a sweep folder."""
     all_rows = read_csv(out / "results.csv")
@@ -174,8 +180,7 @@ def _comparison(rows: list[dict], strategies: list[str], demands: list[float]) -
         lines += [header, "|" + "---|" * (len(COMPARED) + 6)]
         for penetration in PENETRATIONS:
             for strategy in strategies if penetration > 0 else [""]:
-                cell = [r for r in rows if r["status"] == "ok" and r["demand"] == demand
-                        and r["penetration"] == penetration and r["strategy"] == strategy]
+                cell = cell_runs(rows, demand, penetration, strategy)
                 if not cell:
                     continue
                 stats = [_fmt(*mean_ci([r[column] for r in cell]), digits) for column, _, digits in COMPARED]
@@ -195,15 +200,13 @@ def _strategy_bars(rows: list[dict], strategies: list[str], demands: list[float]
     for col, demand in enumerate(demands):
         for row_i, (column, label, _) in enumerate(COMPARED[::2]):
             ax = axes[row_i][col]
-            base, base_ci = mean_ci([r[column] for r in rows if r["status"] == "ok" and r["demand"] == demand
-                                     and r["penetration"] == 0 and not r["strategy"]])
+            base, base_ci = mean_ci([r[column] for r in cell_runs(rows, demand, 0.0, "")])
             if not math.isnan(base):
                 ax.axhspan(base - base_ci, base + base_ci, color="0.85")
                 ax.axhline(base, color="0.4", linewidth=1, label="no CAVs")
             x = np.arange(len(PENETRATIONS) - 1)
             for k, strategy in enumerate(strategies):
-                means, ci = zip(*(mean_ci([r[column] for r in of_strategy(rows, strategy) if r["status"] == "ok"
-                                           and r["demand"] == demand and r["penetration"] == p and r["strategy"]])
+                means, ci = zip(*(mean_ci([r[column] for r in cell_runs(rows, demand, p, strategy)])
                                   for p in PENETRATIONS[1:]))
                 ax.bar(x + (k - (len(strategies) - 1) / 2) * width, means, width * 0.9, yerr=ci, capsize=3,
                        color=f"C{k}", label=strategy)
