@@ -27,7 +27,8 @@ class DirectAgents:
                  strategy_config: StrategyConfig | None = None, batched: bool = True) -> None:
         self.core = core
         frame = core.frame
-        self.geometry = Geometry(frame.merge_zone_length, frame.mainline_lanes, core.scenario.bridge.step_length)
+        self.geometry = Geometry(frame.merge_zone_length, frame.mainline_lanes, core.scenario.bridge.step_length,
+                                 frame.mainline_entry_s)
         self.host = AgentHost(strategy, strategy_config or StrategyConfig(), self.geometry, batched)
         self._in_flight: dict[tuple[str, str, int, int], V2VMessage] = {}
 

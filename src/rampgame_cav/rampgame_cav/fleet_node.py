@@ -165,7 +165,8 @@ class CavFleetNode(Node):
     # -- inputs -------------------------------------------------------------------------
     def _on_scenario(self, msg: ScenarioInfo) -> None:
         if self.geometry is None:
-            self.geometry = Geometry(msg.merge_zone_length, int(msg.mainline_lanes), msg.step_length)
+            self.geometry = Geometry(msg.merge_zone_length, int(msg.mainline_lanes), msg.step_length,
+                                     msg.mainline_entry_s)
             self.host = AgentHost(self._strategy, self.strategy_config, self.geometry)
         self._try_compute()
 

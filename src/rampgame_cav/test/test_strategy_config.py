@@ -7,7 +7,7 @@ from pathlib import Path
 
 import pytest
 
-from rampgame_cav.strategy import StrategyConfig
+from rampgame_cav.strategy import Geometry, StrategyConfig
 
 
 def test_table3_defaults():
@@ -57,3 +57,9 @@ def test_unreadable_and_malformed_yaml(tmp_path):
 def test_shipped_config_file_loads():
     cfg = StrategyConfig.from_yaml(Path(__file__).resolve().parents[1] / "config" / "strategy.yaml")
     assert cfg == StrategyConfig()
+
+
+@pytest.mark.parametrize("entry", [0.0, 10.0, math.nan])
+def test_a_road_entry_must_lie_upstream_of_the_merge_point(entry):
+    with pytest.raises(ValueError, match="geometry.mainline_entry_s"):
+        Geometry(mainline_entry_s=entry)

@@ -8,6 +8,7 @@ from rampgame_cav.sandbox import Vehicle, World
 from rampgame_cav.strategy import (LANE_RAMP, Detection, EgoState, GameTheoryStrategy, GameType, Geometry,
                                    Observation, Origin, Role, StrategyConfig)
 from rampgame_cav.strategy.game import solve_non_cooperative
+from rampgame_cav.strategy.lanes import is_clear_of_entry
 
 ONE_LANE = Geometry(mainline_lanes=1)
 
@@ -91,6 +92,35 @@ def test_one_radar_frame_missing_a_neighbour_does_not_trigger_a_lane_change():
     assert all(strategy.decide(Observation(k, ego, f)).target_lane is None for k, f in enumerate(frames))
     hasty = GameTheoryStrategy(StrategyConfig(lane_change_confirm_steps=1))
     assert hasty.decide(Observation(0, ego, frames[0])).target_lane == 1
+
+
+def test_no_lane_change_while_the_road_entry_is_close_behind():
+    # the FIFO grid's one collision, replayed: 4.5 m into the network the ego's left-lane gap has tested
+    # safe for four frames when SUMO inserts a car beside it, and the radar misses that car in the fifth
+    ramp_vehicle = Detection("ramp.1", LANE_RAMP, 27.0, 0.0, 5.0)
+    geometry = Geometry(mainline_entry_s=-280.0)
+
+    def first_change(geometry: Geometry) -> int:
+        strategy = GameTheoryStrategy()
+        for k in range(40):
+            ego = EgoState("main.1", Origin.MAINLINE, 0, -270.5 + 0.4 * k, 20.0, 0.0, 5.0)
+            if strategy.decide(Observation(k, ego, (ramp_vehicle,), geometry=geometry)).target_lane == 1:
+                return k
+        return -1
+
+    confirm = StrategyConfig().lane_change_confirm_steps
+    assert first_change(Geometry()) == confirm - 1  # an open road: the fifth frame completes the test
+    # a car entering at 20 m/s needs max(5, 0.5 * 20) = 10 m behind the ego's rear: s >= -280 + 5 + 10
+    # = -265, first reached at k = 14 (-264.9); the five-frame test starts there
+    assert first_change(geometry) == 14 + confirm - 1
+
+
+def test_a_slow_ego_needs_room_for_a_car_entering_at_the_desired_speed():
+    cfg = StrategyConfig()  # desired 20 m/s; 0.5 s gap, 4 s TTC
+    # at 10 m/s a car entering at 20 closes at 10 m/s: the 4 s TTC asks 40 m behind the rear
+    slow = [EgoState("main.1", Origin.MAINLINE, 0, s, 10.0, 0.0, 5.0) for s in (-235.1, -234.9)]
+    assert [is_clear_of_entry(cfg, ego, -280.0) for ego in slow] == [False, True]
+    assert is_clear_of_entry(cfg, slow[0], -math.inf)
 
 
 def test_mainline_cav_with_a_busy_left_lane_plays_instead():

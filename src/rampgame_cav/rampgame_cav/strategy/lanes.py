@@ -33,6 +33,16 @@ def is_gap_acceptable(config: StrategyConfig, gap: float, follower_speed: float,
     return gap >= required and time_to_collision(gap, closing_speed) >= config.lane_change_min_ttc
 
 
+def is_clear_of_entry(config: StrategyConfig, ego: EgoState, entry_s: float) -> bool:
+    """The road's upstream end, where a vehicle can appear that no sensor saw coming, is far enough behind
+    the ego that such a vehicle, arriving at the desired speed, would be an acceptable follower in any lane.
+
+    A lane-change test on the radar alone cannot cover it: a car inserted beside the ego in the very frame
+    a confirmed gap completes, and missed by the radar in that frame, has no track to be remembered by."""
+    arriving = max(config.desired_speed, ego.speed)
+    return is_gap_acceptable(config, ego.s - ego.length - entry_s, arriving, arriving - ego.speed)
+
+
 def can_stop_behind(config: StrategyConfig, gap: float, follower_speed: float, ego_speed: float) -> bool:
     """A follower ``gap`` m behind (bumper to bumper) can come down to the ego's speed braking at no more
     than ``comfortable_decel`` and still keep ``lane_change_min_gap``: ``gap >= min_gap + (v_f^2 - v^2) / 2b``."""

@@ -107,12 +107,18 @@ class Geometry:
     merge_zone_length: float = 89.0  # m, the merging zone spans s in [0, merge_zone_length)
     mainline_lanes: int = 2
     step_length: float = 0.02        # s
+    # m, s of the mainline's upstream end, where the simulator inserts vehicles nobody saw coming
+    # (-inf: an open road with no such boundary)
+    mainline_entry_s: float = -math.inf
 
     def __post_init__(self) -> None:
         if not (_isfinite(self.merge_zone_length) and _isfinite(self.step_length)):
             raise _not_finite("geometry", merge_zone_length=self.merge_zone_length, step_length=self.step_length)
         if self.merge_zone_length <= 0 or self.step_length <= 0 or self.mainline_lanes < 1:
             raise ValueError(f"invalid geometry {self}")
+        if math.isnan(self.mainline_entry_s) or self.mainline_entry_s >= 0.0:
+            raise ValueError(f"geometry.mainline_entry_s must be upstream of the merge point (< 0), "
+                             f"got {self.mainline_entry_s}")
 
 
 @dataclass(slots=True)

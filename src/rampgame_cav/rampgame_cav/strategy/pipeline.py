@@ -16,7 +16,7 @@ from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_accel
 from rampgame_cav.strategy.costs import (cost_mainline, cost_ramp, eco, mobility, passenger_car, predicted,
                                          predicted_fuel, risk_1, risk_d2e)
 from rampgame_cav.strategy.game import UNREACHABLE_COST, solve_cooperative, solve_non_cooperative
-from rampgame_cav.strategy.lanes import is_lane_change_safe, neighbours
+from rampgame_cav.strategy.lanes import is_clear_of_entry, is_lane_change_safe, neighbours
 from rampgame_cav.strategy.model import (Decision, Detection, EgoState, GameRecord, Geometry, Observation,
                                          OutgoingV2V, V2VMessage)
 from rampgame_cav.strategy.players import PlayerKind, PlayerRegistry
@@ -110,7 +110,7 @@ class GameTheoryStrategy:
                    base: float) -> float | None:
         """Module 2 for an ego with a conflict: in the right lane with a lane to its left, change into it once
         that is confirmed safe. Returns the acceleration for the change, or None (no change now)."""
-        if ego.lane == 0 and geometry.mainline_lanes >= 2 and self._confirmed_safe(step, ego, detections, 1):
+        if ego.lane == 0 and geometry.mainline_lanes >= 2 and self._confirmed_safe(step, ego, detections, geometry, 1):
             return min(base, self._lane_acceleration(ego, detections, 1))
         return None
 
@@ -123,7 +123,7 @@ class GameTheoryStrategy:
             return acceleration, None, None
         zone_end_braking = stop_before_acceleration(self.config, ego.speed, geometry.merge_zone_length - ego.s)
         committing = zone_end_braking != math.inf
-        if ego.s >= 0.0 and self._confirmed_safe(step, ego, detections, 0, committing):
+        if ego.s >= 0.0 and self._confirmed_safe(step, ego, detections, geometry, 0, committing):
             return min(acceleration, self._lane_acceleration(ego, detections, 0)), 0, None
         return min(acceleration, zone_end_braking), None, 0 if ego.s >= 0.0 else None
 
@@ -136,13 +136,15 @@ class GameTheoryStrategy:
             self.players.receive(message)
         self.players.forget_old(step)
 
-    def _confirmed_safe(self, step: int, ego: EgoState, detections: tuple[Detection, ...], target: int,
-                        committing: bool = False) -> bool:
+    def _confirmed_safe(self, step: int, ego: EgoState, detections: tuple[Detection, ...], geometry: Geometry,
+                        target: int, committing: bool = False) -> bool:
         """The lane change into ``target`` passed the gap test ``lane_change_confirm_steps`` steps in a row
         (one radar frame that misses a neighbour is not enough) and the cooldown since the last one is over;
-        ``committing``: see :func:`~rampgame_cav.strategy.lanes.is_lane_change_safe`."""
+        ``committing``: see :func:`~rampgame_cav.strategy.lanes.is_lane_change_safe`. Never while the
+        road's entry is close behind (:func:`~rampgame_cav.strategy.lanes.is_clear_of_entry`)."""
         cfg = self.config
-        if step - self._last_lane_change < cfg.lane_change_cooldown_steps:
+        if step - self._last_lane_change < cfg.lane_change_cooldown_steps \
+                or not is_clear_of_entry(cfg, ego, geometry.mainline_entry_s):
             self._safe_streak = (target, 0)
             return False
         lane, streak = self._safe_streak
