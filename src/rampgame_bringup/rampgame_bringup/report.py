@@ -190,7 +190,42 @@ def _comparison(rows: list[dict], strategies: list[str], demands: list[float]) -
                              f" | {min(r['min_ttc_s'] for r in cell):.2f} | {within:.1f} | "
                              f"{int(sum(r['collisions'] for r in cell))} |")
         lines.append("")
+    lines += _paired(rows, strategies, demands)
     return lines + ["![strategies](strategies.png)", ""]
+
+
+def paired_differences(rows: list[dict], demand: float, penetration: float, strategy: str, reference: str,
+                       column: str) -> list[float]:
+    """``column`` of ``strategy`` minus that of ``reference``, seed by seed (same traffic), over the seeds both
+    ran successfully."""
+    theirs = {r["seed"]: r[column] for r in cell_runs(rows, demand, penetration, reference)}
+    return [r[column] - theirs[r["seed"]] for r in cell_runs(rows, demand, penetration, strategy)
+            if r["seed"] in theirs]
+
+
+def _paired(rows: list[dict], strategies: list[str], demands: list[float]) -> list[str]:
+    """Each strategy against the first one, paired by seed: mean ± 95 % CI, bold where the CI excludes zero."""
+    reference = strategies[0]
+    lines = [f"### Paired differences against {reference}", "",
+             "Same seed, same traffic: each value is the mean over seeds of (strategy − "
+             f"{reference}) ± its 95 % CI; **bold** where the CI excludes zero.", "",
+             "| demand | CAVs | strategy | seeds | " + " | ".join(label for _, label, _ in COMPARED) + " |",
+             "|" + "---|" * (len(COMPARED) + 4)]
+    for demand in demands:
+        for penetration in PENETRATIONS[1:]:
+            for strategy in strategies[1:]:
+                cells = [paired_differences(rows, demand, penetration, strategy, reference, column)
+                         for column, _, _ in COMPARED]
+                if not cells[0]:
+                    continue
+                stats = []
+                for values, (_, _, digits) in zip(cells, COMPARED):
+                    mean, ci = mean_ci(values)
+                    text = f"{mean:+.{digits}f} ± {ci:.{digits}f}"
+                    stats.append(f"**{text}**" if len(values) > 1 and abs(mean) > ci else text)
+                lines.append(f"| {demand:g} | {penetration:.0%} | {strategy} | {len(cells[0])} | "
+                             + " | ".join(stats) + " |")
+    return lines + [""]
 
 
 def _strategy_bars(rows: list[dict], strategies: list[str], demands: list[float], path: Path) -> None:
