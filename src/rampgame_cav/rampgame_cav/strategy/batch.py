@@ -8,10 +8,12 @@ the agents stay decentralised, they are merely computed together. Per step it
 1. keeps every CAV's track memory in arrays (the same coasting rule as
    :class:`~rampgame_cav.strategy.tracking.TrackMemory`),
 2. computes the lane-following acceleration of Eq. 1 for all CAVs at once, and
-3. hands the CAVs that may play a merging game (an unmerged ramp CAV; a mainline right-lane
-   CAV with an unmerged ramp vehicle among its tracks or an invitation in its inbox) to their
-   own ``GameTheoryStrategy.decide_tracked``; every other CAV's decision is that acceleration,
-   exactly what ``decide_tracked`` would return for it.
+3. screens every track for a merging conflict (Eq. 2) at once, and hands to their own
+   ``GameTheoryStrategy.decide_tracked`` only the CAVs that may play a game or merge: an unmerged
+   ramp or mainline right-lane CAV with a competitor in conflict among its tracks or an invitation
+   in its inbox, and an unmerged ramp CAV in the acceleration lane or braking for the end of the
+   zone. Every other CAV's decision is that acceleration, exactly what ``decide_tracked`` would
+   return for it.
 
 :class:`PerVehicleBatch` is the same interface over any per-CAV ``MergingStrategy``: the
 reference, and the path of plug-in strategies.
@@ -19,6 +21,7 @@ reference, and the path of plug-in strategies.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
@@ -26,6 +29,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from rampgame_cav.strategy.config import StrategyConfig
+from rampgame_cav.strategy.conflict import stays_clear
+from rampgame_cav.strategy.consensus import stop_before_acceleration
 from rampgame_cav.strategy.model import Decision, Detection, EgoState, Geometry, Observation, V2VMessage
 from rampgame_cav.strategy.pipeline import GameTheoryStrategy, free_road_decision
 from rampgame_wire.enums import LANE_RAMP, Origin, V2VKind
@@ -155,19 +160,28 @@ class GameTheoryBatch:
         all_slot = np.concatenate((slot, c_slot))
         all_lane = np.concatenate((returned[:, LANE], c[:, LANE]))
         all_distance = np.concatenate((returned[:, DISTANCE], c_distance))
-        acceleration = _lane_following(cfg, ego_s, np.asarray(cavs.speed, dtype=np.float64), ego_lane, all_slot,
-                                       all_lane, all_distance, np.concatenate((returned[:, RANGE_RATE],
-                                                                               c[:, RANGE_RATE])),
-                                       np.concatenate((returned[:, LENGTH], c[:, LENGTH])))
+        ego_speed = np.asarray(cavs.speed, dtype=np.float64)
+        all_range_rate = np.concatenate((returned[:, RANGE_RATE], c[:, RANGE_RATE]))
+        all_length = np.concatenate((returned[:, LENGTH], c[:, LENGTH]))
+        acceleration = _lane_following(cfg, ego_s, ego_speed, ego_lane, all_slot, all_lane, all_distance,
+                                       all_range_rate, all_length)
         clamped = np.minimum(cfg.accel_max, np.maximum(cfg.accel_min, acceleration)).tolist()
-        # where games may be played: an unmerged ramp CAV; a mainline right-lane CAV only with an unmerged ramp
-        # vehicle among its tracks (else find_conflicts is empty) or an invitation (checked below)
+        # where merging games are played (an unmerged ramp CAV, a mainline right-lane CAV), the CAVs with a
+        # competitor in conflict (Eq. 2) among their tracks: without one, or an invitation (below), the
+        # conflict list is empty
         zone = geometry.merge_zone_length
         in_zone = ego_s < zone
-        ramp_track = (all_lane == LANE_RAMP) & (ego_s[all_slot] + all_distance < zone)
-        ramp_in_view = (np.bincount(all_slot[ramp_track], minlength=n) > 0).tolist()
-        unmerged = ((ego_lane == LANE_RAMP) & in_zone).tolist()
-        mainline_right = ((ego_lane == 0) & in_zone).tolist()
+        unmerged, mainline_right = (ego_lane == LANE_RAMP) & in_zone, (ego_lane == 0) & in_zone
+        track_speed = ego_speed[all_slot]
+        competes = np.where(unmerged[all_slot], all_lane == 0, all_lane == LANE_RAMP) \
+            & (ego_s[all_slot] + all_distance < zone)
+        conflict = competes & ~stays_clear(cfg, track_speed, np.asarray(cavs.length, dtype=np.float64)[all_slot],
+                                           all_distance, np.maximum(0.0, track_speed + all_range_rate), all_length)
+        in_conflict = (np.bincount(all_slot[conflict], minlength=n) > 0).tolist()
+        # an unmerged ramp CAV also decides its merge (module 6) in the acceleration lane, and brakes for the
+        # end of the zone when that binds
+        merging = (unmerged & (ego_s >= 0.0)).tolist()
+        unmerged, mainline_right = unmerged.tolist(), mainline_right.tolist()
         coasted_from = np.searchsorted(c_slot, np.arange(n + 1)).tolist()
 
         decisions = []
@@ -176,8 +190,11 @@ class GameTheoryBatch:
             if strategy is None:
                 strategy = self.strategies[vehicle_id] = GameTheoryStrategy(cfg)
             v2v = inbox.get(vehicle_id, NO_MESSAGES)
-            playing = unmerged[i] or (mainline_right[i] and (ramp_in_view[i] or _invited(v2v)))
-            if not playing:  # no competitor possible: decide_tracked would follow the lane (free-road decision)
+            playing = (unmerged[i] or mainline_right[i]) and (in_conflict[i] or _invited(v2v))
+            if unmerged[i] and not playing:
+                playing = merging[i] or stop_before_acceleration(cfg, float(ego_speed[i]),
+                                                                 zone - float(ego_s[i])) != math.inf
+            if not playing:  # no competitor, no merge yet: decide_tracked would follow the lane (free-road decision)
                 strategy.observe(step, int(ego_lane[i]), v2v)
                 decisions.append(free_road_decision(clamped[i], v2v))
                 continue
@@ -190,15 +207,15 @@ class GameTheoryBatch:
         return decisions
 
     def _encode(self, vehicle_ids: Sequence[str]) -> np.ndarray:
-        codes, ids = self._codes, self._ids
-        out = []
-        for vehicle_id in vehicle_ids:
-            code = codes.get(vehicle_id)
-            if code is None:
-                code = codes[vehicle_id] = len(ids)
-                ids.append(vehicle_id)
-            out.append(code)
-        return np.array(out, dtype=np.int64)
+        codes = self._codes
+        try:
+            return np.array([codes[vehicle_id] for vehicle_id in vehicle_ids], dtype=np.int64)
+        except KeyError:  # new ids: numbered in order of first appearance
+            for vehicle_id in vehicle_ids:
+                if vehicle_id not in codes:
+                    codes[vehicle_id] = len(self._ids)
+                    self._ids.append(vehicle_id)
+            return np.array([codes[vehicle_id] for vehicle_id in vehicle_ids], dtype=np.int64)
 
     def _coast_and_keep(self, step: int, deciding: np.ndarray, returned: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Memory rows to coast this step (tracks of the deciding CAVs not returned now, seen within the coast

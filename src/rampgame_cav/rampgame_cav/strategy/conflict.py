@@ -20,7 +20,13 @@ def safe_distance(config: StrategyConfig, ego_speed: float) -> float:
 
 def is_potential_conflict(config: StrategyConfig, ego_speed: float, ego_length: float,
                           other_distance: float, other_speed: float, other_length: float) -> bool:
-    """Eq. 2 over the horizon ``config.conflict_horizon``.
+    """Eq. 2 over the horizon ``config.conflict_horizon`` (the negation of :func:`stays_clear`)."""
+    return not stays_clear(config, ego_speed, ego_length, other_distance, other_speed, other_length)
+
+
+def stays_clear(config: StrategyConfig, ego_speed, ego_length, other_distance, other_speed, other_length):
+    """Whether the other vehicle stays out of the band around the ego for the whole horizon: floats, or numpy
+    arrays element by element (the batched decide screens all tracks at once with the same operations).
 
     The paper's test at the end of the horizon, ``v_i dt + D <= v_j dt + d_ij`` (other stays
     ahead) or ``v_i dt - D >= v_j dt + d_ij`` (other stays behind), is applied at both ends of
@@ -33,9 +39,9 @@ def is_potential_conflict(config: StrategyConfig, ego_speed: float, ego_length: 
     ahead_bound = d_safe + (other_length if config.conflict_include_lengths else 0.0)
     behind_bound = -d_safe - (ego_length if config.conflict_include_lengths else 0.0)
     later = other_distance + (other_speed - ego_speed) * config.conflict_horizon
-    stays_ahead = other_distance >= ahead_bound and later >= ahead_bound
-    stays_behind = other_distance <= behind_bound and later <= behind_bound
-    return not (stays_ahead or stays_behind)
+    stays_ahead = (other_distance >= ahead_bound) & (later >= ahead_bound)
+    stays_behind = (other_distance <= behind_bound) & (later <= behind_bound)
+    return stays_ahead | stays_behind
 
 
 def is_unmerged_ramp(lane: int, s: float, geometry: Geometry) -> bool:
