@@ -166,9 +166,8 @@ class GameTheoryBatch:
         acceleration = _lane_following(cfg, ego_s, ego_speed, ego_lane, all_slot, all_lane, all_distance,
                                        all_range_rate, all_length)
         clamped = np.minimum(cfg.accel_max, np.maximum(cfg.accel_min, acceleration)).tolist()
-        # where merging games are played (an unmerged ramp CAV, a mainline right-lane CAV), the CAVs with a
-        # competitor in conflict (Eq. 2) among their tracks: without one, or an invitation (below), the
-        # conflict list is empty
+        # where merging games are played (an unmerged ramp CAV, a mainline right-lane CAV), only a CAV with a
+        # competitor in conflict (Eq. 2) among its tracks or an invitation (below) has a non-empty conflict list
         zone = geometry.merge_zone_length
         in_zone = ego_s < zone
         unmerged, mainline_right = (ego_lane == LANE_RAMP) & in_zone, (ego_lane == 0) & in_zone

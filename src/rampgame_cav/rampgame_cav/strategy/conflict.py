@@ -8,9 +8,16 @@ the horizon is a potential conflict.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.model import Detection, EgoState, Geometry
 from rampgame_wire.enums import LANE_RAMP
+
+if TYPE_CHECKING:
+    import numpy as np
+
+    Values = float | np.ndarray
 
 
 def safe_distance(config: StrategyConfig, ego_speed: float) -> float:
@@ -24,7 +31,8 @@ def is_potential_conflict(config: StrategyConfig, ego_speed: float, ego_length: 
     return not stays_clear(config, ego_speed, ego_length, other_distance, other_speed, other_length)
 
 
-def stays_clear(config: StrategyConfig, ego_speed, ego_length, other_distance, other_speed, other_length):
+def stays_clear(config: StrategyConfig, ego_speed: Values, ego_length: Values, other_distance: Values,
+                other_speed: Values, other_length: Values) -> bool | np.ndarray:
     """Whether the other vehicle stays out of the band around the ego for the whole horizon: floats, or numpy
     arrays element by element (the batched decide screens all tracks at once with the same operations).
 
