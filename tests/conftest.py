@@ -2,14 +2,19 @@
 
 from __future__ import annotations
 
+import itertools
 import os
-import uuid
+import random
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
 
 REPO = Path(__file__).resolve().parents[1]
+# The tests' DDS domains, in turn from a random start: no two tests of a session within 100 of each other share
+# one (a process a test left behind cannot talk to a later test), and none is a run's automatic domain (1..99).
+_FIRST_DOMAIN = random.randrange(100)
+_TEST_DOMAINS = itertools.cycle([100 + (_FIRST_DOMAIN + i) % 100 for i in range(100)])
 
 
 @pytest.fixture
@@ -19,7 +24,7 @@ def ros_context() -> Iterator[object]:
     from rclpy.context import Context
 
     context = Context()
-    domain = int(uuid.uuid4().int % 100) + 100  # 100..199, away from the default 0
+    domain = next(_TEST_DOMAINS)
     rclpy.init(context=context, domain_id=domain)
     try:
         yield context

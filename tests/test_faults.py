@@ -204,12 +204,19 @@ def test_fleet_exits_with_a_clear_message_when_the_bridge_dies(watch, tmp_path):
 
 def test_fleet_without_a_bridge_gives_up_with_a_clear_message(watch, tmp_path):
     _, _, env = watch
-    fleet = subprocess.run([executable("rampgame_cav", "cav_fleet"), "--ros-args", "--params-file",
-                            str(_graph_params(tmp_path)), "-p", "bridge_timeout:=2.0"], env=env,
-                           capture_output=True, text=True, timeout=60, check=False)
-    assert fleet.returncode == 1
-    assert "no step from the bridge within 2 s of start: is it running?" in fleet.stdout + fleet.stderr
-    assert "Traceback" not in fleet.stderr
+    log = tmp_path / "fleet.log"
+    fleet = _start([executable("rampgame_cav", "cav_fleet"), "--ros-args", "--params-file",
+                    str(_graph_params(tmp_path)), "-p", "bridge_timeout:=2.0"], env, log)
+    try:
+        returncode = fleet.wait(timeout=60)
+    except subprocess.TimeoutExpired:
+        returncode = None
+    finally:
+        _stop(fleet)
+    output = log.read_text()
+    assert returncode == 1, output  # None: still waiting after 60 s; the log says for what
+    assert "no step from the bridge within 2 s of start: is it running?" in output
+    assert "Traceback" not in output
 
 
 def test_a_killed_run_stops_its_whole_graph(watch, tmp_path):

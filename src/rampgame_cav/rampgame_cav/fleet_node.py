@@ -149,7 +149,10 @@ class CavFleetNode(Node):
         self.create_subscription(GameResponses, TOPIC_RESPONSES, lambda m: self._on_v2v(m, V2VKind.RESPONSE),
                                  STEP_QOS)
         self.create_subscription(RunStatus, TOPIC_RUN_STATUS, self._on_status, STEP_QOS)
+        self._bridge_seen = False
         self.create_timer(0.5, self._watch_bridge)
+        self.get_logger().info(f"waiting up to {self._bridge_timeout:.0f} s for the bridge on ROS_DOMAIN_ID="
+                               f"{self.context.get_domain_id()}")
 
     def hosts(self, vehicle_id: str) -> bool:
         """Whether this fleet hosts the CAV."""
@@ -199,6 +202,9 @@ class CavFleetNode(Node):
     def _watch_bridge(self) -> None:
         if self.first_step is None and self.count_publishers(TOPIC_STEP) > 0:
             self._last_step_wall = time.monotonic()  # the bridge is up, waiting for other hosts before step 0
+            if not self._bridge_seen:
+                self._bridge_seen = True
+                self.get_logger().info(f"{TOPIC_STEP} has a publisher: waiting for its first step")
         if self.done or time.monotonic() - self._last_step_wall <= self._bridge_timeout:
             return
         self.done = self.bridge_lost = True
