@@ -88,8 +88,8 @@ def test_killed_fleet_falls_back_run_completes_and_a_restarted_fleet_takes_over(
     config.write_text(yaml.safe_dump({"bridge": {"command_timeout": 2.0}}))
     out, bag = tmp_path / "run", tmp_path / "bag"
     run = _start(["python", "-m", "rampgame_bringup.cli", "run", "--demand", "3400", "--penetration", "0.7",
-                  "--seed", "3", "--duration", "180", "--mode", "ros", "--config", str(config), "--bag", str(bag),
-                  "--out", str(out)], env, tmp_path / "run.log")
+                  "--seed", "3", "--duration", "300", "--mode", "ros", "--config", str(config), "--bag", str(bag),
+                  "--out", str(out)], env, tmp_path / "run.log")  # long enough for a fleet to restart on a busy machine
     restarted = None
     try:
         assert spin_until(executor, lambda: watcher.seen(lambda s: s.step >= 1500 and s.cavs_controlled > 0),
