@@ -69,6 +69,22 @@ def test_ramp_cav_leads_a_legacy_vehicle_it_is_well_ahead_of():
     assert records[0].ego_cost_lead < records[0].ego_cost_follow
 
 
+def test_a_ramp_cav_leading_a_competitor_follows_the_lane_0_vehicle_ahead_of_it():
+    # ego in the acceleration lane at s = 20, 10 m/s; main.1 8 m behind at 10 m/s, main.2 6 m ahead at 6 m/s
+    ego = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 20.0, 10.0, 0.0, 5.0)
+    behind = Detection("main.1", 0, -8.0, 0.0, 5.0)
+    ahead = Detection("main.2", 0, 6.0, -4.0, 5.0)
+    games = {g.competitor: g for g in GameTheoryStrategy().decide(
+        Observation(0, ego, (behind, ahead), geometry=ONE_LANE)).games}
+    # leading main.1 puts the ego behind main.2: Eq. 1 with desired gap max(5, 10 * 1) = 10 m,
+    # a = -0.5 * ((20 - 26 + 5 + 10) + 2.5 * (10 - 6)) = -9.5 -> clamped to -5
+    assert games["main.1"].acceleration_lead == -5.0
+    # leading main.2 leaves no lane-0 vehicle ahead: the free-road 0.5 * (20 - 10) = 5 -> clamped to 3
+    assert games["main.2"].acceleration_lead == 3.0
+    alone = GameTheoryStrategy().decide(Observation(0, ego, (behind,), geometry=ONE_LANE))
+    assert [g.acceleration_lead for g in alone.games] == [3.0]
+
+
 def test_mainline_cav_with_a_free_left_lane_changes_lanes_instead_of_playing():
     strategy = GameTheoryStrategy()
     ego = EgoState("main.1", Origin.MAINLINE, 0, -60.0, 20.0, 0.0, 5.0)
@@ -133,10 +149,10 @@ def test_mainline_cav_with_a_busy_left_lane_plays_instead():
 
 
 def test_ramp_cav_without_a_gap_stops_before_the_end_of_the_zone():
-    # a dense legacy stream beside the acceleration lane never leaves an acceptable gap
-    stream = [Vehicle(f"main.{i}", Origin.MAINLINE, 0, -40.0 + 9.0 * i, 8.0, False) for i in range(30)]
+    # a dense legacy stream beside the acceleration lane (still there after 20 s) never leaves an acceptable gap
+    stream = [Vehicle(f"main.{i}", Origin.MAINLINE, 0, -200.0 + 9.0 * i, 8.0, False) for i in range(50)]
     world = World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, 10.0, 12.0, True), *stream], geometry=ONE_LANE)
-    world.run(15.0)
+    world.run(20.0)
     ramp = world.by_id("ramp.1")
     assert ramp.lane == LANE_RAMP
     assert ramp.s <= world.geometry.merge_zone_length

@@ -22,6 +22,19 @@ def neighbours(detections: tuple[Detection, ...], lane: int) -> tuple[Detection 
     return leader, follower
 
 
+def leader_ahead_of(detections: tuple[Detection, ...], lane: int, distance: float,
+                    excluded: str) -> Detection | None:
+    """The nearest detection in ``lane`` ahead of both the ego and a competitor ``distance`` m ahead of it (< 0:
+    behind), other than the competitor's own track ``excluded``: the vehicle the ego follows once it leads the
+    competitor."""
+    leader = None
+    for d in detections:
+        if d.lane == lane and d.distance >= 0 and d.distance > distance and d.track_id != excluded \
+                and (leader is None or d.distance < leader.distance):
+            leader = d
+    return leader
+
+
 def time_to_collision(gap: float, closing_speed: float) -> float:
     """Gap over closing speed; +inf when the gap is not closing."""
     return gap / closing_speed if closing_speed > 0 else math.inf

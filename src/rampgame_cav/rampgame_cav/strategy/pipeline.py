@@ -16,7 +16,7 @@ from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_accel
 from rampgame_cav.strategy.costs import (cost_mainline, cost_ramp, eco, mobility, passenger_car, predicted,
                                          predicted_fuel, risk_1, risk_d2e)
 from rampgame_cav.strategy.game import UNREACHABLE_COST, solve_cooperative, solve_non_cooperative
-from rampgame_cav.strategy.lanes import is_clear_of_entry, is_lane_change_safe, neighbours
+from rampgame_cav.strategy.lanes import is_clear_of_entry, is_lane_change_safe, leader_ahead_of, neighbours
 from rampgame_cav.strategy.model import (Decision, Detection, EgoState, GameRecord, Geometry, Observation,
                                          OutgoingV2V, V2VMessage)
 from rampgame_cav.strategy.players import PlayerKind, PlayerRegistry
@@ -89,11 +89,11 @@ class GameTheoryStrategy:
         games: list[GameRecord] = []
         for competitor in competitors:
             kind = self.players.kind(competitor.track_id, step)
-            record, cost_lead, cost_follow = self._play(ego, competitor, kind, base, step, geometry.step_length,
-                                                        geometry.merge_zone_length)
+            record, cost_lead, cost_follow = self._play(ego, competitor, kind, self._lead_acceleration(
+                ego, detections, competitor, base), step, geometry.step_length, geometry.merge_zone_length)
             games.append(record)
-            if record.role == Role.FOLLOWER:
-                acceleration = min(acceleration, record.acceleration_follow)
+            acceleration = min(acceleration, record.acceleration_follow if record.role == Role.FOLLOWER
+                               else record.acceleration_lead)
             if kind != PlayerKind.LEGACY:
                 outgoing.append(OutgoingV2V(V2VKind.INVITATION, competitor.track_id, cost_lead, cost_follow))
                 self.players.record_sent(competitor.track_id, step, ego.s, cost_lead, cost_follow)
@@ -153,11 +153,24 @@ class GameTheoryStrategy:
         self._safe_streak = (target, streak)
         return streak >= cfg.lane_change_confirm_steps
 
+    def _lead_acceleration(self, ego: EgoState, detections: tuple[Detection, ...], competitor: Competitor,
+                           base: float) -> float:
+        """The ego's acceleration as the leader of ``competitor`` (Eq. 1 on the vehicle it would then follow):
+        ``base`` in its own lane; an unmerged ramp ego also follows the first lane-0 vehicle ahead of the
+        competitor, the one it must merge behind to lead it (docs/algorithm.md #2)."""
+        if ego.lane != LANE_RAMP:
+            return base
+        leader = leader_ahead_of(detections, 0, competitor.s - ego.s, competitor.track_id)
+        return min(base, self._acceleration_behind(ego, leader))
+
     def _lane_acceleration(self, ego: EgoState, detections: tuple[Detection, ...], lane: int) -> float:
         """Speed tracking, limited by consensus following (Eq. 1) of the nearest leader in ``lane``."""
+        return self._acceleration_behind(ego, neighbours(detections, lane)[0])
+
+    def _acceleration_behind(self, ego: EgoState, leader: Detection | None) -> float:
+        """Speed tracking, limited by consensus following (Eq. 1) of ``leader`` (None: no leader)."""
         cfg = self.config
         a = speed_tracking_acceleration(cfg, ego.speed)
-        leader, _ = neighbours(detections, lane)
         if leader is not None:
             a = min(a, consensus_acceleration(cfg, ego.s, ego.speed, ego.s + leader.distance,
                                               max(0.0, ego.speed + leader.range_rate), leader.length))
