@@ -85,6 +85,16 @@ def test_a_ramp_cav_leading_a_competitor_follows_the_lane_0_vehicle_ahead_of_it(
     assert [g.acceleration_lead for g in alone.games] == [3.0]
 
 
+def test_the_leader_acceleration_is_the_command_of_a_ramp_cav_that_leads():
+    # main.1 12 m behind is the only conflict; main.2, 30 m ahead at 6 m/s, is what the ego follows as leader:
+    # a = -0.5 * ((20 - 50 + 5 + 10) + 2.5 * (10 - 6)) = 2.5, below the free-road 3 (clamped from 5)
+    ego = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 20.0, 10.0, 0.0, 5.0)
+    seen = (Detection("main.1", 0, -12.0, 0.0, 5.0), Detection("main.2", 0, 30.0, -4.0, 5.0))
+    decision = GameTheoryStrategy().decide(Observation(0, ego, seen, geometry=ONE_LANE))
+    assert [(g.competitor, g.role) for g in decision.games] == [("main.1", Role.LEADER)]
+    assert decision.acceleration == 2.5
+
+
 def test_mainline_cav_with_a_free_left_lane_changes_lanes_instead_of_playing():
     strategy = GameTheoryStrategy()
     ego = EgoState("main.1", Origin.MAINLINE, 0, -60.0, 20.0, 0.0, 5.0)
