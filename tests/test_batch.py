@@ -47,6 +47,21 @@ def test_a_missed_leader_is_coasted_then_dropped_as_by_the_track_memory():
     assert len(batch.memory) == 0
 
 
+def test_radar_blocks_anywhere_in_the_flat_arrays_give_the_same_decisions():
+    # two CAVs in lane 1, "a" at s = 0 and "b" at s = 100, each 20 m behind its leader; the flat arrays hold
+    # an entry of nobody's first and b's block before a's (as a fleet's share of the bridge's radar message)
+    cavs = CavRows(["a", "b"], np.array([Origin.MAINLINE] * 2), np.array([1, 1]), np.array([0.0, 100.0]),
+                   np.array([15.0, 18.0]), np.zeros(2), np.full(2, 5.0))
+    in_order = RadarRows(np.array([0, 1]), np.array([1, 1]), ["la", "lb"], np.array([1, 1]), np.array([20.0, 20.0]),
+                         np.array([-1.0, -3.0]), np.full(2, 5.0))
+    scattered = RadarRows(np.array([2, 1]), np.array([1, 1]), ["other", "lb", "la"], np.array([0, 1, 1]),
+                          np.array([50.0, 20.0, 20.0]), np.array([0.0, -3.0, -1.0]), np.full(3, 5.0))
+    decided = [GameTheoryBatch(CFG, GEOMETRY).decide(0, cavs, radar, {}) for radar in (in_order, scattered)]
+    assert decided[0] == decided[1]
+    # Eq. 1 for "a": -0.5 * ((0 - 20 + 5 + 15) + 2.5 * (15 - 14)) = -1.25
+    assert decided[1][0].acceleration == pytest.approx(-1.25)
+
+
 @pytest.mark.parametrize("penetration", [0.3, 1.0])
 def test_a_congested_run_decides_the_same_batched_and_per_cav(penetration, tmp_path):
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=60.0, penetration=penetration,

@@ -119,6 +119,7 @@ class GameTheoryBatch:
         self.strategies: dict[str, GameTheoryStrategy] = {}
         self._codes: dict[str, int] = {}  # vehicle id -> integer code, for array keys
         self._ids: list[str] = []         # code -> vehicle id
+        self._rank = np.zeros(0, dtype=np.int64)  # code -> position of its id in sorted id order
         # the track memory of every CAV: one row per (CAV, track) as last returned (columns: MEMORY_COLUMNS)
         self.memory = np.zeros((0, len(MEMORY_COLUMNS)))
 
@@ -137,21 +138,24 @@ class GameTheoryBatch:
             return []
         owners = self._encode(cavs.vehicle_id)
         counts = np.asarray(radar.count, dtype=np.int64)
-        rows = _block_rows(np.asarray(radar.first, dtype=np.int64), counts)
+        rows = _block_rows(np.asarray(radar.first, dtype=np.int64), counts, len(radar.track_id))
         slot = np.repeat(np.arange(n), counts)
-        returned = np.column_stack((
-            owners[slot], self._encode([radar.track_id[j] for j in rows.tolist()]), np.full(len(rows), step),
-            np.asarray(radar.lane)[rows], np.asarray(radar.distance, dtype=np.float64)[rows],
-            np.asarray(radar.range_rate, dtype=np.float64)[rows], np.asarray(radar.length, dtype=np.float64)[rows]))
+        returned = np.empty((len(slot), len(MEMORY_COLUMNS)))
+        returned[:, OWNER] = owners[slot]
+        track_ids = radar.track_id if rows is None else [radar.track_id[j] for j in rows.tolist()]
+        returned[:, TRACK] = self._encode(track_ids)
+        returned[:, STEP] = step
+        for column, values in ((LANE, radar.lane), (DISTANCE, radar.distance), (RANGE_RATE, radar.range_rate),
+                               (LENGTH, radar.length)):
+            returned[:, column] = values if rows is None else np.asarray(values)[rows]
         coasted, keep = self._coast_and_keep(step, owners, returned)
         c = self.memory[coasted]
         slot_of_code = np.full(len(self._ids), -1, dtype=np.int64)
         slot_of_code[owners] = np.arange(n)
         c_slot = slot_of_code[c[:, OWNER].astype(np.int64)]
-        c_names = np.array([self._ids[code] for code in c[:, TRACK].astype(np.int64).tolist()], dtype=str)
         # coasted tracks come after the returned ones, in track-id order (as TrackMemory has them)
-        c_order = np.lexsort((c_names, c_slot))
-        c, c_slot, c_names = c[c_order], c_slot[c_order], c_names[c_order]
+        c_order = np.lexsort((self._rank[c[:, TRACK].astype(np.int64)], c_slot))
+        c, c_slot = c[c_order], c_slot[c_order]
         c_distance = c[:, DISTANCE] + c[:, RANGE_RATE] * (step - c[:, STEP].astype(np.int64)) * geometry.step_length
         self.memory = np.concatenate((self.memory[keep], returned))
 
@@ -180,7 +184,7 @@ class GameTheoryBatch:
         # an unmerged ramp CAV also decides its merge (module 6) in the acceleration lane, and brakes for the
         # end of the zone when that binds
         merging = (unmerged & (ego_s >= 0.0)).tolist()
-        unmerged, mainline_right = unmerged.tolist(), mainline_right.tolist()
+        unmerged, mainline_right, lanes = unmerged.tolist(), mainline_right.tolist(), ego_lane.tolist()
         coasted_from = np.searchsorted(c_slot, np.arange(n + 1)).tolist()
 
         decisions = []
@@ -194,11 +198,11 @@ class GameTheoryBatch:
                 playing = merging[i] or stop_before_acceleration(cfg, float(ego_speed[i]),
                                                                  zone - float(ego_s[i])) != math.inf
             if not playing:  # no competitor, no merge yet: decide_tracked would follow the lane (free-road decision)
-                strategy.observe(step, int(ego_lane[i]), v2v)
+                strategy.observe(step, lanes[i], v2v)
                 decisions.append(free_road_decision(clamped[i], v2v))
                 continue
             own = detections_of(radar, i)
-            tracked = own + tuple(Detection(str(c_names[j]), int(c[j, LANE]), float(c_distance[j]),
+            tracked = own + tuple(Detection(self._ids[int(c[j, TRACK])], int(c[j, LANE]), float(c_distance[j]),
                                             float(c[j, RANGE_RATE]), float(c[j, LENGTH]))
                                   for j in range(coasted_from[i], coasted_from[i + 1]))
             decisions.append(strategy.decide_tracked(Observation(step, ego_of(cavs, i), own, v2v, geometry),
@@ -208,13 +212,15 @@ class GameTheoryBatch:
     def _encode(self, vehicle_ids: Sequence[str]) -> np.ndarray:
         codes = self._codes
         try:
-            return np.array([codes[vehicle_id] for vehicle_id in vehicle_ids], dtype=np.int64)
-        except KeyError:  # new ids: numbered in order of first appearance
+            return np.fromiter(map(codes.__getitem__, vehicle_ids), dtype=np.int64, count=len(vehicle_ids))
+        except KeyError:  # new ids: numbered in order of first appearance, ranked in id order
             for vehicle_id in vehicle_ids:
                 if vehicle_id not in codes:
                     codes[vehicle_id] = len(self._ids)
                     self._ids.append(vehicle_id)
-            return np.array([codes[vehicle_id] for vehicle_id in vehicle_ids], dtype=np.int64)
+            self._rank = np.empty(len(self._ids), dtype=np.int64)
+            self._rank[np.argsort(np.array(self._ids))] = np.arange(len(self._ids))
+            return np.fromiter(map(codes.__getitem__, vehicle_ids), dtype=np.int64, count=len(vehicle_ids))
 
     def _coast_and_keep(self, step: int, deciding: np.ndarray, returned: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Memory rows to coast this step (tracks of the deciding CAVs not returned now, seen within the coast
@@ -238,13 +244,14 @@ def _invited(v2v: tuple[V2VMessage, ...]) -> bool:
     return any(m.kind == V2VKind.INVITATION for m in v2v)
 
 
-def _block_rows(first: np.ndarray, count: np.ndarray) -> np.ndarray:
-    """The flat indices of blocks ``[first[i], first[i] + count[i])``, block after block."""
+def _block_rows(first: np.ndarray, count: np.ndarray, flat: int) -> np.ndarray | None:
+    """The flat indices of blocks ``[first[i], first[i] + count[i])``, block after block; None when that is
+    every one of the ``flat`` entries in order (nothing to gather)."""
     total = int(count.sum())
-    if total == 0:
-        return np.zeros(0, dtype=np.int64)
-    starts = np.repeat(first - np.concatenate(([0], np.cumsum(count)[:-1])), count)
-    return starts + np.arange(total)
+    shift = first - np.concatenate(([0], np.cumsum(count)[:-1]))
+    if total == flat and not shift[count > 0].any():
+        return None
+    return np.repeat(shift, count) + np.arange(total)
 
 
 def _lane_following(cfg: StrategyConfig, ego_s: np.ndarray, ego_speed: np.ndarray, ego_lane: np.ndarray,
