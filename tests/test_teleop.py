@@ -105,7 +105,7 @@ def test_a_lane_change_survives_a_newer_input_within_one_step(tmp_path):
         core.drive_human(DriverInput(1.0, 0))
         for _ in range(10):
             core.advance([])
-        i = core.current.index()[human.vehicle_id]
+        i = core.current.index[human.vehicle_id]
         assert core.current.lane[i] == 1
         assert core.counters.human_steps == 10
     finally:

@@ -43,7 +43,7 @@ class DirectAgents:
         horizon = data.step - self.core.scenario.v2v.delay_steps
         for key in [k for k in self._in_flight if k[3] < horizon]:
             del self._in_flight[key]
-        index = data.index()
+        index = data.index
         rows = np.array([index[v] for v in data.active_cavs], dtype=np.int64)
         cavs = CavRows(data.active_cavs, data.origin[rows], data.lane[rows], data.s[rows], data.speed[rows],
                        data.acceleration[rows], data.length[rows])

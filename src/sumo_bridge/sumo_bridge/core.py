@@ -14,6 +14,7 @@ import dataclasses
 import logging
 import math
 from dataclasses import dataclass, field
+from functools import cached_property
 from pathlib import Path
 
 import numpy as np
@@ -91,8 +92,9 @@ class StepData:
     left: tuple[str, ...]
     deliveries: tuple[Delivery, ...] = ()
 
+    @cached_property
     def index(self) -> dict[str, int]:
-        """Vehicle id -> array index."""
+        """Vehicle id -> array index (built once per step, read by the bridge and the agents)."""
         return {vid: i for i, vid in enumerate(self.ids)}
 
 
@@ -142,7 +144,7 @@ class BridgeCore:
         self.human_vehicle = scenario.bridge.human_vehicle
         self._driver_input: DriverInput | None = None  # SUMO drives the human's vehicle until the first input
         self.current = self._step_data(0, 0.0, (), (), set(), ())
-        self._index = self.current.index()
+        self._index = self.current.index
 
     def host_of(self, vehicle_id: str) -> str | None:
         """The host whose command drove the CAV in the last step (its lease), or None."""
@@ -228,7 +230,7 @@ class BridgeCore:
         a = min(vehicles.accel, max(-vehicles.decel, acceleration))
         end_speed = min(vehicles.max_speed, max(0.0, sample.speed + a * self.scenario.bridge.step_length))
         self.sim.command(vehicle_id, end_speed, lane_index)
-        self._held[vehicle_id] = (self.frame.logical_lane(sample.edge, sample.lane_index), end_speed,
+        self._held[vehicle_id] = (self.frame.lane_tables[sample.edge][sample.lane_index], end_speed,
                                   lane_index is not None)
 
     def _signal(self, command: Command, sample: VehicleSample, may_signal: bool) -> None:
@@ -332,7 +334,7 @@ class BridgeCore:
         left = tuple(v for v in counts.arrived if v in self._cav_ids)
         self.current = self._step_data(step, counts.time, entered, left, cavs_present,
                                        tuple(self.channel.due(step, cavs_present)))
-        self._index = self.current.index()
+        self._index = self.current.index
         self._count_emergency_brakes()
         self._update_finished(counts.time, counts.min_expected)
 
@@ -342,7 +344,7 @@ class BridgeCore:
             sample = self._samples.get(vehicle_id)
             if sample is None:
                 continue
-            if not lane_change and self.frame.logical_lane(sample.edge, sample.lane_index) != lane:
+            if not lane_change and self.frame.lane_tables[sample.edge][sample.lane_index] != lane:
                 self.counters.uncommanded_lane_changes += 1
                 LOG.warning("SUMO changed the lane of commanded vehicle %s (signalling: %s)", vehicle_id,
                             vehicle_id in self._signalling)
@@ -374,11 +376,12 @@ class BridgeCore:
         samples = self._samples
         ids = tuple(samples)
         n = len(ids)
-        frame, cav_ids, controlled_ids = self.frame, self._cav_ids, self._controlled
-        # one pass over the samples into one float table, then a column per field
-        table = np.array([(self._origin.get(v, 0), frame.logical_lane(p.edge, p.lane_index),
-                           frame.s(p.edge, p.lane_position), p.speed, p.acceleration, p.length, p.x, p.y,
-                           math.radians(90.0 - p.angle), v in cav_ids, v in controlled_ids)
+        cav_ids, controlled_ids, origin_of = self._cav_ids, self._controlled, self._origin
+        lanes, offset = self.frame.lane_tables, self.frame.edge_offset
+        # one pass over the samples into one float table, then a column per field (lane and s: MergeFrame's)
+        table = np.array([(origin_of.get(v, 0), lanes[p.edge][p.lane_index], offset[p.edge] + p.lane_position,
+                           p.speed, p.acceleration, p.length, p.x, p.y, math.radians(90.0 - p.angle), v in cav_ids,
+                           v in controlled_ids)
                           for v, p in samples.items()], dtype=np.float64).reshape(n, 11)
         origin, lane = table[:, 0].astype(np.uint8), table[:, 1].astype(np.int8)
         s, speed, accel, length = table[:, 2].copy(), table[:, 3].copy(), table[:, 4].copy(), table[:, 5].copy()

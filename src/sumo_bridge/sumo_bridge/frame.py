@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import xml.sax
 from dataclasses import dataclass
+from functools import cached_property
 from pathlib import Path
 
 import sumolib
@@ -63,6 +64,13 @@ class MergeFrame:
         if edge == self.merge_edge:
             return LANE_RAMP if lane_index < self.acceleration_lanes else lane_index - self.acceleration_lanes
         return lane_index
+
+    @cached_property
+    def lane_tables(self) -> dict[str, tuple[int, ...]]:
+        """Per route edge, the logical lane of each SUMO lane index (:meth:`logical_lane` as a lookup, for the
+        bridge's per-vehicle loop)."""
+        return {edge: tuple(self.logical_lane(edge, index) for index in range(lanes))
+                for edge, lanes in self.edge_lanes.items()}
 
     def sumo_lane(self, edge: str, logical: int) -> int:
         """SUMO lane index on ``edge`` of a logical lane (for lane-change commands)."""
