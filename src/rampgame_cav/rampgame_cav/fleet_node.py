@@ -264,32 +264,38 @@ class CavFleetNode(Node):
         radar_rows = RadarRows(*radar_columns(radar, ours))
         commands = CavCommands(step=k, host=self.get_fully_qualified_name(), partition_index=self._index,
                                partition_count=0 if self._only else self._count)
-        invitations, responses = GameInvitations(step=k), GameResponses(step=k)
-        decisions = GameDecisions(step=k)
+        stamp_k = commands.header.stamp = self._stamp(k)
         report_games = self._pub_decisions.get_subscription_count() > 0  # observers only: built when one listens
-        commands.header.stamp = invitations.header.stamp = responses.header.stamp = decisions.header.stamp = \
-            self._stamp(k)
         for vehicle_id in ours:
             if vehicle_id not in self.agents:
                 self._create_agent(vehicle_id)
         agents = self.host.step(k, cavs, radar_rows, {v: tuple(m) for v, m in inbox.items()})
         set_commands(commands, [agent.command(k) for agent in agents])
+        sent: dict[V2VKind, list[V2VMessage]] = {V2VKind.INVITATION: [], V2VKind.RESPONSE: []}
+        games: list[GameDecision] = []
         for agent in agents:
             vehicle_id, d = agent.vehicle_id, agent.decision
             for m in agent.sent:
-                append_v2v(invitations if m.kind == V2VKind.INVITATION else responses, m)
+                sent[m.kind].append(m)
                 append_declared(commands, m.sender, m.recipient, m.kind)
-            for g in d.games if report_games else ():
-                decisions.decisions.append(GameDecision(
-                    ego=vehicle_id, competitor=g.competitor, game_type=int(g.game_type), role=int(g.role),
-                    ego_cost_lead=g.ego_cost_lead, ego_cost_follow=g.ego_cost_follow,
-                    competitor_cost_lead=g.competitor_cost_lead, competitor_cost_follow=g.competitor_cost_follow,
-                    acceleration_lead=g.acceleration_lead, acceleration_follow=g.acceleration_follow))
-        if invitations.sender:
-            self._pub_invitations.publish(invitations)
-        if responses.sender:
-            self._pub_responses.publish(responses)
-        if decisions.decisions:
+            games.extend(GameDecision(
+                ego=vehicle_id, competitor=g.competitor, game_type=int(g.game_type), role=int(g.role),
+                ego_cost_lead=g.ego_cost_lead, ego_cost_follow=g.ego_cost_follow,
+                competitor_cost_lead=g.competitor_cost_lead, competitor_cost_follow=g.competitor_cost_follow,
+                acceleration_lead=g.acceleration_lead, acceleration_follow=g.acceleration_follow)
+                for g in (d.games if report_games else ()))
+        # a batch is built only when it has entries (each message costs its construction and its header's)
+        for kind, publisher, batch_type in ((V2VKind.INVITATION, self._pub_invitations, GameInvitations),
+                                            (V2VKind.RESPONSE, self._pub_responses, GameResponses)):
+            if sent[kind]:
+                batch = batch_type(step=k)
+                batch.header.stamp = stamp_k
+                for m in sent[kind]:
+                    append_v2v(batch, m)
+                publisher.publish(batch)
+        if games:
+            decisions = GameDecisions(step=k, decisions=games)
+            decisions.header.stamp = stamp_k
             self._pub_decisions.publish(decisions)
         self._pub_commands.publish(commands)
 
