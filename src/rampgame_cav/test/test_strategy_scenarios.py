@@ -242,3 +242,23 @@ def test_a_stand_off_at_the_end_of_the_zone_resolves_with_the_mainline_vehicle_f
     early = GameTheoryStrategy().decide(Observation(0, EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 67.0, 0.0, 0.0, 5.0),
                                                     (Detection("ramp.2", 0, -8.0, 0.0, 5.0),))).games
     assert early[0].ego_cost_lead < UNREACHABLE_COST
+
+
+def test_a_follower_closing_in_slowly_on_its_place_behind_a_stopped_ramp_vehicle_may_still_follow():
+    # the ramp vehicle stopped at its last position (front 87 m), a lane-0 vehicle 5.3 m behind its rear at
+    # 1.33 m/s. Eq. 1 behind it: -0.5 * ((76.7 - 87 + 5 + 5) + 2.5 * 1.33) = -1.5125 m/s^2, so in the 1 s horizon
+    # it stops 1.33^2 / (2 * 1.5125) = 0.585 m on, at 77.285 + 5 + 5 = 87.285 > 87: past the bound. Braking at
+    # the comfortable 3 m/s^2 stops it at 76.7 + 1.33^2 / 6 = 76.995, and 76.995 + 10 <= 87: it fits, the
+    # order is reachable (the traced stand-off of the degraded campaign: the follower was told to lead)
+    from rampgame_cav.strategy.game import UNREACHABLE_COST
+
+    ramp = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 87.0, 0.0, 0.0, 5.0)
+    main = EgoState("ramp.2", Origin.RAMP, 0, 76.7, 1.33, 0.0, 5.0)
+    ramp_game = GameTheoryStrategy().decide(Observation(0, ramp, (Detection("ramp.2", 0, -10.3, 1.33, 5.0),))).games
+    main_game = GameTheoryStrategy().decide(Observation(0, main, (Detection("ramp.1", LANE_RAMP, 10.3, -1.33, 5.0),)))
+    assert ramp_game[0].ego_cost_lead < UNREACHABLE_COST
+    assert main_game.games[0].ego_cost_follow < UNREACHABLE_COST
+    # 0.3 m further on it no longer fits (76.995 + 0.3 + 10 > 87): unreachable from both sides
+    closer = EgoState("ramp.2", Origin.RAMP, 0, 77.0, 1.33, 0.0, 5.0)
+    late = GameTheoryStrategy().decide(Observation(0, closer, (Detection("ramp.1", LANE_RAMP, 10.0, -1.33, 5.0),)))
+    assert late.games[0].ego_cost_follow == UNREACHABLE_COST

@@ -239,13 +239,14 @@ class GameTheoryStrategy:
             steady = predicted_fuel(moves, ego.speed, 0.0, horizon)
             eco_lead = cfg.eco_weight * eco(predicted_fuel(moves, ego.speed, a_lead, horizon), steady)
             eco_follow = cfg.eco_weight * eco(predicted_fuel(moves, ego.speed, a_follow, horizon), steady)
-        # the ramp vehicle of the pair can only lead if it still fits min_gap ahead of the other one before the
-        # end of the merging zone; otherwise that order is unreachable (a stand-off at the end of the zone)
+        # the ramp vehicle of the pair can only lead if the lane-0 one still fits min_gap behind it before the end
+        # of the merging zone; otherwise that order is unreachable (a stand-off at the end of the zone)
         last_front = zone_end - cfg.zone_end_margin
         if ego.lane != LANE_RAMP:
             cost_lead = cost_mainline(risk_lead, mobility_lead, eco_lead)
             cost_follow = cost_mainline(risk_follow, mobility_follow, eco_follow)
-            if competitor.lane == LANE_RAMP and ego_following[0] + competitor.length + cfg.min_gap > last_front:
+            if competitor.lane == LANE_RAMP and not fits_behind(cfg, ego.s, ego.speed, ego_following[0],
+                                                                competitor.length, last_front):
                 cost_follow = UNREACHABLE_COST
             return cost_lead, cost_follow
         if cfg.d2e_mode == "predicted":
@@ -255,7 +256,7 @@ class GameTheoryStrategy:
             d2e_lead = d2e_follow = risk_d2e(cfg, ego.s, ego.speed, zone_end)
         cost_lead = cost_ramp(risk_lead, d2e_lead, mobility_lead, eco_lead)
         cost_follow = cost_ramp(risk_follow, d2e_follow, mobility_follow, eco_follow)
-        if competitor_following[0] + ego.length + cfg.min_gap > last_front:
+        if not fits_behind(cfg, competitor.s, competitor.speed, competitor_following[0], ego.length, last_front):
             cost_lead = UNREACHABLE_COST
         return cost_lead, cost_follow
 
@@ -264,6 +265,17 @@ class GameTheoryStrategy:
         if latest is None or step - latest.sent_step > self.config.cooperative_info_max_age_steps:
             return None
         return latest
+
+
+def fits_behind(config: StrategyConfig, front: float, speed: float, predicted_front: float, leader_length: float,
+                last_front: float) -> bool:
+    """Whether a lane-0 vehicle (front ``front``, ``speed``) can still be ``min_gap`` behind a ramp vehicle
+    (``leader_length`` long) whose front is at most at ``last_front``: at its front predicted for its follow
+    action, or where braking at ``comfortable_decel`` from now stops it (docs/algorithm.md #19). A follower
+    closing in on that spot at walking pace is predicted a fraction of a metre past it within the cost
+    horizon, but can stop there: that order is not a stand-off."""
+    stop_front = front + speed * speed / (2.0 * config.comfortable_decel)
+    return min(predicted_front, stop_front) + leader_length + config.min_gap <= last_front
 
 
 def _from_detection(ego: EgoState, d: Detection) -> Competitor:
