@@ -56,11 +56,27 @@ def is_clear_of_entry(config: StrategyConfig, ego: EgoState, entry_s: float) -> 
     return is_gap_acceptable(config, ego.s - ego.length - entry_s, arriving, arriving - ego.speed)
 
 
+def comfortable_braking_room(config: StrategyConfig, speed: float, to_speed: float = 0.0) -> float:
+    """Distance to slow from ``speed`` down to ``to_speed`` braking at ``comfortable_decel``: ``(v^2 - u^2) / 2b``
+    (0 when not faster)."""
+    return max(0.0, speed ** 2 - to_speed ** 2) / (2.0 * config.comfortable_decel)
+
+
 def can_stop_behind(config: StrategyConfig, gap: float, follower_speed: float, ego_speed: float) -> bool:
     """A follower ``gap`` m behind (bumper to bumper) can come down to the ego's speed braking at no more
     than ``comfortable_decel`` and still keep ``lane_change_min_gap``: ``gap >= min_gap + (v_f^2 - v^2) / 2b``."""
-    closing_room = max(0.0, follower_speed ** 2 - ego_speed ** 2) / (2.0 * config.comfortable_decel)
-    return gap >= config.lane_change_min_gap + closing_room
+    return gap >= config.lane_change_min_gap + comfortable_braking_room(config, follower_speed, ego_speed)
+
+
+def fits_behind(config: StrategyConfig, front: float, speed: float, predicted_front: float, leader_length: float,
+                last_front: float) -> bool:
+    """Whether a lane-0 vehicle (front ``front``, ``speed``) can still be ``min_gap`` behind a ramp vehicle
+    (``leader_length`` long) whose front is at most at ``last_front``: at its front predicted for its follow
+    action, or where braking at ``comfortable_decel`` from now stops it (docs/algorithm.md #19). A follower
+    closing in on that spot at walking pace is predicted a fraction of a metre past it within the cost
+    horizon, but can stop there: that order is not a stand-off."""
+    stop_front = front + comfortable_braking_room(config, speed)
+    return min(predicted_front, stop_front) + leader_length + config.min_gap <= last_front
 
 
 def is_lane_change_safe(config: StrategyConfig, ego: EgoState, detections: tuple[Detection, ...],

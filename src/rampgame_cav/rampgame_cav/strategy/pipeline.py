@@ -16,7 +16,8 @@ from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_accel
 from rampgame_cav.strategy.costs import (cost_mainline, cost_ramp, eco, mobility, passenger_car, predicted,
                                          predicted_fuel, risk_1, risk_d2e)
 from rampgame_cav.strategy.game import UNREACHABLE_COST, solve_cooperative, solve_non_cooperative
-from rampgame_cav.strategy.lanes import is_clear_of_entry, is_lane_change_safe, leader_ahead_of, neighbours
+from rampgame_cav.strategy.lanes import (fits_behind, is_clear_of_entry, is_lane_change_safe, leader_ahead_of,
+                                         neighbours)
 from rampgame_cav.strategy.model import (Decision, Detection, EgoState, GameRecord, Geometry, Observation,
                                          OutgoingV2V, V2VMessage)
 from rampgame_cav.strategy.players import PlayerKind, PlayerRegistry
@@ -265,17 +266,6 @@ class GameTheoryStrategy:
         if latest is None or step - latest.sent_step > self.config.cooperative_info_max_age_steps:
             return None
         return latest
-
-
-def fits_behind(config: StrategyConfig, front: float, speed: float, predicted_front: float, leader_length: float,
-                last_front: float) -> bool:
-    """Whether a lane-0 vehicle (front ``front``, ``speed``) can still be ``min_gap`` behind a ramp vehicle
-    (``leader_length`` long) whose front is at most at ``last_front``: at its front predicted for its follow
-    action, or where braking at ``comfortable_decel`` from now stops it (docs/algorithm.md #19). A follower
-    closing in on that spot at walking pace is predicted a fraction of a metre past it within the cost
-    horizon, but can stop there: that order is not a stand-off."""
-    stop_front = front + speed * speed / (2.0 * config.comfortable_decel)
-    return min(predicted_front, stop_front) + leader_length + config.min_gap <= last_front
 
 
 def _from_detection(ego: EgoState, d: Detection) -> Competitor:
