@@ -6,7 +6,7 @@ import math
 
 from rampgame_cav.sandbox import Vehicle, World
 from rampgame_cav.strategy import (LANE_RAMP, Detection, EgoState, GameTheoryStrategy, GameType, Geometry,
-                                   Observation, Origin, Role, StrategyConfig)
+                                   Observation, Origin, Role, StrategyConfig, V2VKind, V2VMessage)
 from rampgame_cav.strategy.game import solve_non_cooperative
 from rampgame_cav.strategy.lanes import is_clear_of_entry
 
@@ -262,3 +262,25 @@ def test_a_follower_closing_in_slowly_on_its_place_behind_a_stopped_ramp_vehicle
     closer = EgoState("ramp.2", Origin.RAMP, 0, 77.0, 1.33, 0.0, 5.0)
     late = GameTheoryStrategy().decide(Observation(0, closer, (Detection("ramp.1", LANE_RAMP, 10.0, -1.33, 5.0),)))
     assert late.games[0].ego_cost_follow == UNREACHABLE_COST
+
+
+def test_a_cav_competitor_is_judged_by_the_state_it_shared_not_by_the_noisier_radar():
+    # the follower of the test above, a CAV 5.3 m behind the stopped ramp CAV's rear at 1.33 m/s, which it
+    # tells over V2V; the radar return puts it 0.3 m closer (noise), where it would not fit. The game uses the
+    # shared state brought to now: fresh, 76.7 fits (76.7 + 1.33^2 / 6 + 10 = 86.995 <= 87); sent 5 steps
+    # (0.1 s) ago from 76.6 it has moved on to 76.733, and 76.733 + 0.295 + 10 = 87.028 > 87 does not
+    from rampgame_cav.strategy.game import UNREACHABLE_COST
+
+    ramp = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 87.0, 0.0, 0.0, 5.0)
+    noisy = (Detection("ramp.2", 0, -10.0, 1.33, 5.0),)
+
+    def shared(sent_step: int, s: float) -> V2VMessage:
+        return V2VMessage(V2VKind.INVITATION, "ramp.2", "ramp.1", sent_step, s, 1.33, 0.0, 5.0, Origin.RAMP, 0,
+                          0.3, 0.2)
+
+    radar_only = GameTheoryStrategy().decide(Observation(0, ramp, noisy)).games[0]
+    fresh = GameTheoryStrategy().decide(Observation(0, ramp, noisy, (shared(0, 76.7),))).games[0]
+    old = GameTheoryStrategy().decide(Observation(5, ramp, noisy, (shared(0, 76.6),))).games[0]
+    assert radar_only.ego_cost_lead == UNREACHABLE_COST
+    assert fresh.ego_cost_lead < UNREACHABLE_COST and fresh.role == Role.LEADER
+    assert old.ego_cost_lead == UNREACHABLE_COST

@@ -186,15 +186,16 @@ class GameTheoryStrategy:
         cfg = self.config
         shared_state = self._fresh_state(competitor.track_id, step) if kind == PlayerKind.CAV else None
         if shared_state is not None:
-            # follow the state the CAV shared, tau = its age (Eq. 1); it also tells its acceleration
+            # follow the state the CAV shared, tau = its age (Eq. 1); the game predicts it from that state too,
+            # brought to now, not from the radar's noisier return (docs/algorithm.md #20)
             delay = (step - shared_state.sent_step) * step_length
             a_follow = consensus_acceleration(cfg, ego.s, ego.speed, shared_state.s, shared_state.speed,
                                               shared_state.length, delay)
-            competitor_acceleration = shared_state.acceleration
+            competitor = _from_shared_state(competitor, shared_state, delay)
         else:
             a_follow = consensus_acceleration(cfg, ego.s, ego.speed, competitor.s, competitor.speed,
                                               competitor.length)
-            competitor_acceleration = competitor.acceleration
+        competitor_acceleration = competitor.acceleration
         a_lead, a_follow = clamp_acceleration(cfg, base), clamp_acceleration(cfg, a_follow)
 
         # what the competitor is assumed to do in the complementary role
@@ -270,6 +271,13 @@ class GameTheoryStrategy:
 
 def _from_detection(ego: EgoState, d: Detection) -> Competitor:
     return Competitor(d.track_id, d.lane, ego.s + d.distance, max(0.0, ego.speed + d.range_rate), 0.0, d.length)
+
+
+def _from_shared_state(competitor: Competitor, shared: V2VMessage, age: float) -> Competitor:
+    """``competitor`` at the position and speed its V2V state (``age`` s old) predicts for now, with the
+    acceleration it shared."""
+    s, speed = predicted(shared.s, shared.speed, shared.acceleration, age)
+    return Competitor(competitor.track_id, competitor.lane, s, speed, shared.acceleration, competitor.length)
 
 
 def free_road_decision(acceleration: float, v2v: tuple[V2VMessage, ...]) -> Decision:
