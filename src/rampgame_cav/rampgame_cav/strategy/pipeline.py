@@ -187,7 +187,7 @@ class GameTheoryStrategy:
         shared_state = self._fresh_state(competitor.track_id, step) if kind == PlayerKind.CAV else None
         if shared_state is not None:
             # follow the state the CAV shared, tau = its age (Eq. 1); the game predicts it from that state too,
-            # brought to now, not from the radar's noisier return (docs/algorithm.md #20)
+            # brought to now, not from the radar's noisier return (docs/algorithm.md #19)
             delay = (step - shared_state.sent_step) * step_length
             a_follow = consensus_acceleration(cfg, ego.s, ego.speed, shared_state.s, shared_state.speed,
                                               shared_state.length, delay)
