@@ -258,10 +258,12 @@ class BridgeCore:
         CAV even at its full deceleration, after the next step whatever it does in that step.
 
         SUMO's gap test for the CAV's change then fails for sure: it asks the follower for at least
-        ``minGap + (v_f^2 - v^2) / (2 decel)`` behind the CAV (its secure gap with the follower braking as
-        hard as it may; LC2013 never asks less). Bounds over the step: the CAV ends at its commanded
-        speed, the follower brakes at most at its emergency deceleration; 0.5 m covers SUMO's discrete
-        brake distance. Only while both are on the merging zone's edge, where SUMO pairs them directly."""
+        ``minGap + (v_f^2 - v^2) / (2 decel)`` behind the CAV, and exactly that of a follower braking in
+        the step (``MSCFModel::getSecureGap`` drops the headway term then), so the band is also the widest
+        one: beyond it SUMO may let the CAV in, as it lets a human in. Bounds over the step: the CAV ends
+        at its commanded speed, the follower brakes at most at its emergency deceleration; 0.5 m covers
+        SUMO's discrete brake distance. Only while both are on the merging zone's edge, where SUMO pairs
+        them directly."""
         data, vehicles = self.current, self.scenario.vehicles
         i = self._index[vehicle_id]
         candidates = np.flatnonzero((data.lane == lane) & (data.s <= data.s[i]))
