@@ -284,6 +284,9 @@ class CavFleetNode(Node):
                 competitor_cost_lead=g.competitor_cost_lead, competitor_cost_follow=g.competitor_cost_follow,
                 acceleration_lead=g.acceleration_lead, acceleration_follow=g.acceleration_follow)
                 for g in (d.games if report_games else ()))
+        # the commands first: the bridge steps on them while the V2V goes out (it is due at k + 1 at the
+        # earliest, and a fleet waits for what is due before it computes a step)
+        self._pub_commands.publish(commands)
         # a batch is built only when it has entries (each message costs its construction and its header's)
         for kind, publisher, batch_type in ((V2VKind.INVITATION, self._pub_invitations, GameInvitations),
                                             (V2VKind.RESPONSE, self._pub_responses, GameResponses)):
@@ -297,7 +300,6 @@ class CavFleetNode(Node):
             decisions = GameDecisions(step=k, decisions=games)
             decisions.header.stamp = stamp_k
             self._pub_decisions.publish(decisions)
-        self._pub_commands.publish(commands)
 
     def _stamp(self, k: int):
         return stamp(k * self.geometry.step_length)

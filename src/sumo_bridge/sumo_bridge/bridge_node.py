@@ -255,7 +255,6 @@ class SumoBridgeNode(Node):
 
     def _publish_step(self) -> None:
         data = self.core.current
-        self.metrics.observe_data(data)
         # topics only observers read (a recorder, a viewer, use_sim_time nodes) are built when one is matched:
         # on a volatile topic a sample nobody is matched to read is lost anyway
         if self._pub_clock.get_subscription_count():
@@ -265,6 +264,7 @@ class SumoBridgeNode(Node):
         self._pub_cavs.publish(vehicle_states(data, data.is_cav))
         self._pub_radar.publish(radar_detections(data))
         self._pub_step.publish(step_info(data, self.scenario.bridge.step_length))
+        self.metrics.observe_data(data)  # after the agents' inputs are out: in their time, not the lockstep's
         status = self._status(finished=False)
         counts = status_counts(status)
         if counts != self._status_published:  # a status topic says what changed, not every tick
