@@ -7,7 +7,9 @@ per-step messages it holds (each of those topics has one reliable writer, the br
 once per step, so its count of messages is the count of steps), and the bridge runs no further
 ahead than its ``recorder_window``: a recorder on a loaded machine slows the run instead of
 losing samples. The run's metrics are the bridge's (it computes them from its own data); when
-/run_status says the run finished the recorder closes the bag and exits.
+/run_status says the run finished, at step k, the recorder closes the bag and exits once it holds
+every per-step message up to k: messages on different topics may arrive in any order, so the last
+step's may come after the final status (waited for at most ``FINAL_WAIT_S``).
 """
 
 from __future__ import annotations
@@ -46,6 +48,7 @@ RECORDED = {
 
 # the bridge's topics published exactly once per step: their counts say which steps the bag holds
 PER_STEP = (p.TOPIC_CLOCK, p.TOPIC_STEP, p.TOPIC_LEGACY_STATES, p.TOPIC_CAV_STATES, p.TOPIC_RADAR)
+FINAL_WAIT_S = 10.0  # s of wall time the last steps' messages may take after the final /run_status
 
 
 class RecorderNode(Node):
@@ -60,6 +63,8 @@ class RecorderNode(Node):
         self.bag: BagWriter | None = BagWriter(Path(bag))
         self.counts = dict.fromkeys(PER_STEP, 0)
         self.done = False
+        self._final_step: int | None = None  # the step the final /run_status names
+        self._final_deadline = 0.0
         self._pub_progress = self.create_publisher(UInt64, p.TOPIC_RECORDER_PROGRESS, p.STEP_QOS)
         for topic, (msg_type, type_name, qos) in RECORDED.items():
             self.create_subscription(msg_type, topic, self._callback(topic, type_name), qos, raw=True)
@@ -80,10 +85,29 @@ class RecorderNode(Node):
                 whole = self.whole_until()
                 if whole >= 0 and whole % p.RECORDER_PROGRESS_EVERY == 0 and self.counts[topic] == whole + 1:
                     self._pub_progress.publish(UInt64(data=whole))
-            elif topic == p.TOPIC_RUN_STATUS and deserialize_message(data, RunStatus).finished:
-                self.done = True
-                self.close_bag()
+                if self._final_step is not None:
+                    self._finish_when_whole()
+            elif topic == p.TOPIC_RUN_STATUS and self._final_step is None:
+                status = deserialize_message(data, RunStatus)
+                if status.finished:
+                    self._final_step = status.step
+                    self._final_deadline = time.monotonic() + FINAL_WAIT_S
+                    self.create_timer(0.05, self._finish_when_whole)
+                    self._finish_when_whole()
         return on_message
+
+    def _finish_when_whole(self) -> None:
+        """Close the bag once it holds every per-step message up to the final step, or the wait is over."""
+        if self.bag is None:
+            return
+        whole = self.whole_until()
+        if whole < self._final_step and time.monotonic() < self._final_deadline:
+            return
+        if whole < self._final_step:
+            self.get_logger().warning(f"the bag holds the per-step messages up to step {whole} only, not "
+                                      f"{self._final_step}: the rest did not come within {FINAL_WAIT_S} s")
+        self.done = True
+        self.close_bag()
 
     def close_bag(self) -> None:
         """Finish the bag (also on interruption)."""
