@@ -16,18 +16,17 @@ def metrics_from_bag(bag: Path) -> dict:
     bag = Path(bag)
     if not (bag / "metadata.yaml").is_file():
         raise ValueError(f"{bag} is not a readable rosbag2 folder (no metadata.yaml)")
-    collector = None
+    # the latched /scenario may have been recorded after the first steps' states (a bag is in arrival order)
+    scenario = next((msg for _, _, msg in read_messages(bag, [TOPIC_SCENARIO])), None)
+    if scenario is None:
+        raise ValueError(f"{bag} has no /scenario message: not a rampgame bag")
+    collector = MetricsCollector(scenario.step_length, scenario.merge_zone_length)
     pairs = StatePairs()
-    for topic, _, msg in read_messages(bag, [TOPIC_SCENARIO, TOPIC_LEGACY_STATES, TOPIC_CAV_STATES]):
-        if topic == TOPIC_SCENARIO:
-            collector = MetricsCollector(msg.step_length, msg.merge_zone_length)
-            continue
+    for topic, _, msg in read_messages(bag, [TOPIC_LEGACY_STATES, TOPIC_CAV_STATES]):
         pair = pairs.add(topic, msg)
-        if pair is not None and collector is not None:
+        if pair is not None:
             legacy, cavs = pair
             collector.observe(msg.step, [*legacy.id, *cavs.id], [*legacy.origin, *cavs.origin],
                               [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed],
                               [False] * len(legacy.id) + [True] * len(cavs.id))
-    if collector is None:
-        raise ValueError(f"{bag} has no /scenario message: not a rampgame bag")
     return collector.result(MovesModel.load())
