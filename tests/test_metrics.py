@@ -2,15 +2,49 @@
 
 from __future__ import annotations
 
+import json
+
+import numpy as np
 import pytest
 
 from rampgame_bringup.report import mean_ci
+from rampgame_bringup.runner import RunConfig, run_direct_mode
 from rampgame_moves import MovesModel
 from sumo_bridge.core import BridgeCore
-from sumo_bridge.metrics import MetricsCollector, tripinfo_summary
+from sumo_bridge.metrics import TRAJECTORIES_FILE, MetricsCollector, tripinfo_summary
 from sumo_bridge.scenario import ScenarioConfig
 
 MOVES = MovesModel.load()
+
+# MOVESTAR's passenger-car CO2 rates (g/h) by operating mode, as typed in its EmsRateCal.m (MATLAB v1.1),
+# and its conversions (MOVESTAR.m, OMCal.m): the reference computation below shares no code or file with ours.
+MOVESTAR_CO2 = {0: 3441.528367, 1: 3183.808967, 11: 5006.471316, 12: 6913.024272, 13: 9607.541328,
+                14: 12139.69865, 15: 14476.27012, 16: 17484.4787, 21: 6811.019384, 22: 7752.855264,
+                23: 9442.477968, 24: 12114.08537, 25: 16166.31971, 27: 21311.88536, 28: 28726.78763,
+                29: 39355.87194, 30: 49422.53131, 33: 9703.662276, 35: 15559.99645, 37: 20269.49602,
+                38: 26430.27248, 39: 35204.59958, 40: 44877.45478}
+
+
+def movestar_fuel(speed: list[float]) -> float:
+    """Fuel (g) of a 1 Hz trace, second by second as MOVESTAR's MATLAB code does (Spd2Acc, OMCal, EmsRateCal)."""
+    c1, n = 2.23693629, len(speed)
+    acc = [0.0] + [(speed[i + 1] - speed[i - 1]) / 2 for i in range(1, n - 1)] + [0.0] if n > 1 else [0.0]
+    co2 = 0.0
+    for i, v in enumerate(speed):
+        a = acc[i]
+        vsp = (0.156461 * v + 0.002002 * v ** 2 + 0.000493 * v ** 3 + 1.4788 * a * v) / 1.4788
+        if a * c1 <= -2 or (i >= 2 and acc[i - 2] * c1 < -1 and acc[i - 1] * c1 < -1):
+            mode = 0
+        elif v * c1 < 1:
+            mode = 1
+        elif v * c1 < 25:
+            mode = 11 + sum(vsp >= edge for edge in (0, 3, 6, 9, 12))
+        elif v * c1 < 50:
+            mode = (21, 22, 23, 24, 25, 27, 28, 29, 30)[sum(vsp >= edge for edge in (0, 3, 6, 9, 12, 18, 24, 30))]
+        else:
+            mode = (33, 35, 37, 38, 39, 40)[sum(vsp >= edge for edge in (6, 12, 18, 24, 30))]
+        co2 += MOVESTAR_CO2[mode] / 3600
+    return co2 * 12 / 44 * 13.78 / 12
 
 
 def test_collector_and_tripinfo_agree_within_one_percent(tmp_path):
@@ -30,6 +64,37 @@ def test_collector_and_tripinfo_agree_within_one_percent(tmp_path):
         # both fuel models agree on the order of magnitude (they are different models)
         assert 0.5 < ours[cls]["fuel_g_per_mile"] / sumo[cls].hbefa_fuel_g_per_mile < 2.0
     assert ours["merge"]["merged"] == ours["ramp"]["vehicles"]
+
+
+def test_a_runs_g_per_mile_is_movestars_own_from_its_trajectories(tmp_path):
+    # the issue's case: 2400 veh/h, 100 % CAVs, seed 1, 120 s of demand, direct mode
+    metrics = run_direct_mode(RunConfig.cell(2400.0, 1.0, 1, tmp_path, duration=120.0, mode="direct"))
+    npz = np.load(tmp_path / TRAJECTORIES_FILE)
+    for origin, name in ((0, "mainline"), (1, "ramp")):
+        traces = [npz["speed"][npz["vehicle"] == k].tolist() for k in np.flatnonzero(npz["origin"] == origin)]
+        fuel, miles = sum(movestar_fuel(t) for t in traces), sum(sum(t) for t in traces) / 1609.34
+        assert metrics[name]["fuel_g_per_mile"] == pytest.approx(fuel / miles, rel=0.005)
+        assert metrics[name]["vehicles"] == len(traces) > 10
+    assert json.loads((tmp_path / "metrics.json").read_text())["ramp"]["fuel_g_per_mile"] == \
+        metrics["ramp"]["fuel_g_per_mile"]
+
+
+def test_the_trace_of_a_vehicle_is_its_mean_speed_in_each_second_it_was_seen_in():
+    # steps of 0.25 s (4 per second): "a" from step 2 to 9, "b" from 0 to 3. Second 0 = steps 0-3, 1 = 4-7, 2 = 8-11.
+    collector = MetricsCollector(0.25, 89.0)
+    speeds = {"a": {2: 1.0, 3: 3.0, 4: 4.0, 5: 4.0, 6: 6.0, 7: 6.0, 8: 10.0, 9: 12.0},
+              "b": {0: 2.0, 1: 2.0, 2: 5.0, 3: 7.0}}
+    for step in range(10):
+        ids = [v for v in ("a", "b") if step in speeds[v]]
+        collector.observe(step, ids, [0] * len(ids), [0] * len(ids), [step * 2.0] * len(ids),
+                          [speeds[v][step] for v in ids], [True] * len(ids))
+    # a: (1 + 3) / 2 = 2, (4 + 4 + 6 + 6) / 4 = 5, (10 + 12) / 2 = 11 (the second under way); b: 16 / 4 = 4
+    assert collector.traces == {"a": [2.0, 5.0, 11.0], "b": [4.0]}
+    # positions: the vehicle's first step of each second (t = 0.5, 1.0, 2.0 s for a)
+    assert [t for t, _, _ in collector.positions["a"]] == [0.5, 1.0, 2.0]
+    # fuel per mile over the traces' own distance: 18 m for a and 4 m for b
+    assert collector.result(MOVES)["mainline"]["fuel_g_per_mile"] == pytest.approx(
+        (MOVES.fuel_grams(np.array([2.0, 5.0, 11.0])) + MOVES.fuel_grams(np.array([4.0]))) / (22.0 / 1609.34))
 
 
 def test_zone_end_waits_of_any_vehicle_and_of_cavs():

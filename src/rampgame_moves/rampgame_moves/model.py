@@ -1,17 +1,21 @@
-"""Fuel the way the paper measured it (US EPA MOVES operating-mode binning), for traces and for states.
+"""Fuel the way the paper's group measures it: MOVESTAR (US EPA MOVES operating modes), for traces and for states.
 
 Rates and road-load coefficients: MOVESTAR (Wang, Wu, Scora, arXiv:2008.04986), shipped in
-``share/rampgame_moves/data``. Method: scaled tractive power from speed and acceleration, an
-operating mode, that mode's CO2 rate, fuel from the carbon balance of gasoline. A 1 Hz speed trace
-(:meth:`MovesModel.fuel_grams`: the run metrics) takes its acceleration by central difference and
-applies MOVES' braking history rule; a state of known speed and acceleration
-(:meth:`MovesModel.fuel_rate`: the game's eco term) has no history, so only the instantaneous
-braking rule applies to it.
+``share/rampgame_moves/data``. Method, as MOVESTAR's MATLAB v1.1 code computes it (``MOVESTAR.m``,
+``Spd2Acc.m``, ``OMCal.m``, ``EmsRateCal.m``): a 1 Hz speed trace, its acceleration by central
+difference with 0 at the first and the last second, scaled tractive power, an operating mode per
+second (braking: this second at or below -2 mph/s, or each of the two previous seconds below
+-1 mph/s), that mode's CO2 rate, fuel from the carbon balance of gasoline, and g/mile over the
+distance of the 1 Hz samples (:meth:`MovesModel.fuel_grams`, :meth:`MovesModel.fuel_g_per_mile`: the
+run metrics). A state of known speed and acceleration (:meth:`MovesModel.fuel_rate`: the game's eco
+term) has no history, so only the instantaneous braking rule applies to it.
 """
 
 from __future__ import annotations
 
 import csv
+import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -19,14 +23,24 @@ import numpy as np
 from ament_index_python.packages import get_package_share_directory
 
 MPS_TO_MPH = 3600.0 / 1609.344
-METERS_PER_MILE = 1609.344
+METERS_PER_MILE = 1609.34  # MOVESTAR.m's c1 (the international mile is 1609.344 m: 2.5 ppm)
 FUEL_PER_CO2 = (12.0 / 44.0) / (12.0 / 13.78)  # g gasoline per g CO2 (carbon fractions)
 PASSENGER_CAR = 21
+BRAKING_MPHPS = -2.0        # mph/s: braking in this second (OMCal.m)
+BRAKING_HISTORY_MPHPS = -1.0  # mph/s: braking after two previous seconds below it (OMCal.m)
 
 
 def data_dir() -> Path:
     """Folder of the installed MOVES CSV files."""
     return Path(get_package_share_directory("rampgame_moves")) / "data"
+
+
+def movestar_acceleration(speed: np.ndarray) -> np.ndarray:
+    """Acceleration (m/s^2) of each second of a 1 Hz speed trace as ``Spd2Acc.m``: the central difference
+    (v[i+1] - v[i-1]) / 2, and 0 at the first and the last second."""
+    accel = np.zeros(len(speed))
+    accel[1:-1] = (speed[2:] - speed[:-2]) / 2.0
+    return accel
 
 
 @dataclass(frozen=True)
@@ -58,14 +72,11 @@ class MovesModel:
             / self.fixed_mass
 
     def operating_modes(self, speed: np.ndarray) -> np.ndarray:
-        """MOVES operating mode of each second of a 1 Hz speed trace (m/s)."""
-        accel = np.gradient(speed) if len(speed) > 1 else np.zeros_like(speed)
+        """MOVES operating mode of each second of a 1 Hz speed trace (m/s), as ``OMCal.m``."""
+        accel = movestar_acceleration(speed)
         modes = self._modes(speed, accel)
-        mphps = accel * MPS_TO_MPH
-        sustained = np.zeros(len(speed), dtype=bool)
-        for i in range(2, len(speed)):
-            sustained[i] = mphps[i] < -1 and mphps[i - 1] < -1 and mphps[i - 2] < -1
-        modes[sustained] = 0
+        below = accel * MPS_TO_MPH < BRAKING_HISTORY_MPHPS
+        modes[2:][below[:-2] & below[1:-1]] = 0
         return modes
 
     def _modes(self, speed: np.ndarray, accel: np.ndarray) -> np.ndarray:
@@ -76,8 +87,8 @@ class MovesModel:
         mid = np.digitize(vsp, [0, 3, 6, 9, 12, 18, 24, 30])      # 21..25, 27..30
         high = np.digitize(vsp, [6, 12, 18, 24, 30])              # 33, 35, 37..40
         modes = np.where(mph < 25, 11 + low, np.where(mph < 50, _MID_MODES[mid], _HIGH_MODES[high]))
-        modes[(mph >= -1) & (mph < 1)] = 1
-        modes[mphps <= -2.0] = 0
+        modes[mph < 1] = 1
+        modes[mphps <= BRAKING_MPHPS] = 0
         return modes
 
     def fuel_rate(self, speed: np.ndarray, accel: np.ndarray) -> np.ndarray:
@@ -95,6 +106,17 @@ class MovesModel:
     def fuel_grams(self, speed: np.ndarray) -> float:
         """Fuel (g of gasoline) of a 1 Hz speed trace."""
         return self.co2_grams(speed) * FUEL_PER_CO2
+
+    def fuel_g_per_mile(self, traces: Iterable[np.ndarray]) -> float:
+        """Fuel per mile of a set of 1 Hz speed traces (m/s): their fuel over the distance of their samples
+        (a sample's speed times one second), as ``MOVESTAR.m``'s emission factor; NaN for no distance."""
+        grams, meters = [], []
+        for trace in traces:
+            trace = np.asarray(trace, float)
+            grams.append(self.fuel_grams(trace))
+            meters.append(math.fsum(trace))
+        distance = math.fsum(meters)
+        return math.fsum(grams) / (distance / METERS_PER_MILE) if distance > 0 else math.nan
 
 
 _MID_MODES = np.array([21, 22, 23, 24, 25, 27, 28, 29, 30])

@@ -3,9 +3,11 @@
 A :class:`MetricsCollector` observes every step's ground truth (from the bridge's own StepData,
 in direct mode and in the ROS graph alike, or from a recorded bag) and accumulates:
 vehicle-miles and vehicle-hours per class (ramp / mainline, by where the vehicle entered),
-each vehicle's 1 Hz speed trace (for MOVES fuel), stops, time-to-collision to the leader,
-and where ramp vehicles merged. Sums are exact per step (``math.fsum``), so the result does
-not depend on the order vehicles arrive in: both modes give the same bytes.
+each vehicle's 1 Hz speed trace (for MOVESTAR fuel: the mean speed of each whole second of simulation
+time it was seen in, as MOVESTAR's ``sbsSpd.m`` makes second-by-second data of sub-second data), stops,
+time-to-collision to the leader, and where ramp vehicles merged. Sums are exact per step
+(``math.fsum``), so the result does not depend on the order vehicles arrive in: both modes give the
+same bytes.
 """
 
 from __future__ import annotations
@@ -47,8 +49,10 @@ class MetricsCollector:
         self._per_second = max(1, round(1.0 / step_length))
         self._totals = {name: _ClassTotals() for name in CLASSES.values()}
         self.origin: dict[str, int] = {}
-        self.traces: dict[str, list[float]] = {}            # 1 Hz speeds
-        self.positions: dict[str, list[tuple[float, float, int]]] = {}  # 1 Hz (t, s, lane)
+        self._traces: dict[str, list[float]] = {}           # mean speed of each finished second
+        self._second_sum: dict[str, float] = {}             # the current second's speeds so far
+        self._second_steps: dict[str, int] = {}
+        self.positions: dict[str, list[tuple[float, float, int]]] = {}  # (t, s, lane) at its first step of each second
         self.stops: dict[str, int] = {}
         self._stopped: set[str] = set()
         self._last_lane: dict[str, int] = {}
@@ -65,14 +69,19 @@ class MetricsCollector:
         """One step's states (any vehicle order)."""
         self.steps += 1
         dt = self.step_length
-        sample = step % self._per_second == 0
+        if step % self._per_second == 0:
+            self._finish_second()
+        second_sum, second_steps = self._second_sum, self._second_steps
         per_class: dict[int, list[float]] = {0: [], 1: []}
         for i, vid in enumerate(ids):
             o, v = int(origin[i]), float(speed[i])
             self.origin.setdefault(vid, o)
             per_class[o].append(v)
-            if sample:
-                self.traces.setdefault(vid, []).append(v)
+            if vid in second_steps:
+                second_sum[vid] += v
+                second_steps[vid] += 1
+            else:
+                second_sum[vid], second_steps[vid] = v, 1
                 self.positions.setdefault(vid, []).append((step * dt, float(s[i]), int(lane[i])))
             if v < STOP_SPEED:
                 if vid not in self._stopped:
@@ -99,6 +108,21 @@ class MetricsCollector:
         self._observe_ttc(np.asarray(lane, dtype=np.int64), np.asarray(s, dtype=float),
                           np.asarray(speed, dtype=float))
 
+    def _finish_second(self) -> None:
+        """Close the second that just ended: each vehicle seen in it gets its mean speed over it."""
+        for vid, total in self._second_sum.items():
+            self._traces.setdefault(vid, []).append(total / self._second_steps[vid])
+        self._second_sum, self._second_steps = {}, {}
+
+    @property
+    def traces(self) -> dict[str, list[float]]:
+        """Each vehicle's 1 Hz speed trace (m/s): its mean speed in each second it was seen in, the second
+        still under way included."""
+        traces = {vid: list(trace) for vid, trace in self._traces.items()}
+        for vid, total in self._second_sum.items():
+            traces.setdefault(vid, []).append(total / self._second_steps[vid])
+        return traces
+
     def observe_data(self, data: StepData) -> None:
         """One step of the bridge's own data."""
         self.observe(data.step, data.ids, data.origin.tolist(), data.lane.tolist(), data.s.tolist(),
@@ -119,10 +143,12 @@ class MetricsCollector:
             self.low_ttc_steps += int((ttc < TTC_LOW).sum())
 
     def write_trajectories(self, path: Path) -> None:
-        """The 1 Hz trajectories (time, s, lane, speed) of every vehicle, for time-space diagrams."""
+        """The 1 Hz trajectories of every vehicle, a row per second it was seen in: time, s and lane at its first
+        step of that second, and its mean speed over the second (the trace its MOVESTAR fuel is computed from)."""
         ids = sorted(self.positions)
+        traces = self.traces
         rows = [(k, t, s_, ln, v) for k, vid in enumerate(ids)
-                for (t, s_, ln), v in zip(self.positions[vid], self.traces[vid])]
+                for (t, s_, ln), v in zip(self.positions[vid], traces[vid])]
         data = np.array(rows, dtype=float).reshape(-1, 5)
         np.savez_compressed(path, ids=np.array(ids), origin=np.array([self.origin[v] for v in ids]),
                             vehicle=data[:, 0].astype(np.int32), time=data[:, 1], s=data[:, 2],
@@ -131,15 +157,15 @@ class MetricsCollector:
     def result(self, moves: MovesModel) -> dict[str, dict[str, float]]:
         """Per-class speed, fuel, travel time and stops (the metrics.json class sections)."""
         out: dict[str, dict[str, float]] = {}
+        traces = self.traces
         for o, name in CLASSES.items():
             vehicles = sorted(v for v, origin in self.origin.items() if origin == o)
             totals = self._totals[name]
             distance, time = math.fsum(totals.distance), math.fsum(totals.time)
-            fuel = math.fsum(moves.fuel_grams(np.array(self.traces.get(v, []))) for v in vehicles)
             out[name] = {
                 "vehicles": len(vehicles),
                 "avg_speed_mps": distance / time if time else math.nan,
-                "fuel_g_per_mile": fuel / (distance / METERS_PER_MILE) if distance else math.nan,
+                "fuel_g_per_mile": moves.fuel_g_per_mile(traces[v] for v in vehicles),
                 "vmt_miles": distance / METERS_PER_MILE,
                 "vht_hours": time / 3600.0,
                 "stops_per_vehicle": (sum(self.stops.get(v, 0) for v in vehicles) / len(vehicles)
