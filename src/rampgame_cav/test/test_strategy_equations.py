@@ -12,7 +12,7 @@ from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_accel
                                              speed_tracking_acceleration, stop_before_acceleration)
 from rampgame_cav.strategy.costs import cost_mainline, cost_ramp, mobility, predicted, risk_1, risk_d2e, ttc_predict
 from rampgame_cav.strategy.game import cost_table, solve_cooperative, solve_non_cooperative
-from rampgame_cav.strategy.lanes import can_stop_behind, is_lane_change_safe
+from rampgame_cav.strategy.lanes import can_fall_in_behind, can_stop_behind, is_lane_change_safe
 from rampgame_cav.strategy.model import Detection, EgoState
 from rampgame_wire.enums import LANE_RAMP, Origin, Role
 
@@ -205,6 +205,19 @@ def test_a_follower_that_can_brake_comfortably_behind_the_ego():
     assert can_stop_behind(cfg, 5.0, 3.0, 8.0) and not can_stop_behind(cfg, 4.9, 3.0, 8.0)
 
 
+def test_a_follower_that_can_fall_in_behind_an_ego_pulling_away():
+    cfg = StrategyConfig()  # min gap 5 m, comfortable deceleration 3 m/s^2
+    # 5 m/s behind a standing ego that pulls away at 3 m/s^2: the closing speed 5 m/s falls at 3 + 3 = 6 m/s^2,
+    # closing 25 / 12 = 2.083 m: 7.083 m; behind an ego that stays put (pull-away <= 0: held at 0) 25 / 6: 9.167 m
+    assert can_fall_in_behind(cfg, 7.09, 5.0, 0.0, 3.0) and not can_fall_in_behind(cfg, 7.08, 5.0, 0.0, 3.0)
+    assert can_fall_in_behind(cfg, 9.17, 5.0, 0.0, -1.0) and not can_fall_in_behind(cfg, 9.16, 5.0, 0.0, -1.0)
+    assert can_stop_behind(cfg, 9.17, 5.0, 0.0) and not can_stop_behind(cfg, 9.16, 5.0, 0.0)  # the same, standing
+    # 10 m/s behind an ego at 4 m/s pulling away at 1 m/s^2: 5 + 36 / 8 = 9.5 m (standing still: 5 + 84 / 6 = 19)
+    assert can_fall_in_behind(cfg, 9.5, 10.0, 4.0, 1.0) and not can_fall_in_behind(cfg, 9.49, 10.0, 4.0, 1.0)
+    # a follower no faster than the ego needs the min gap only
+    assert can_fall_in_behind(cfg, 5.0, 8.0, 8.0, 0.0) and not can_fall_in_behind(cfg, 4.99, 3.0, 8.0, 0.0)
+
+
 def test_a_committing_ramp_vehicle_asks_the_follower_to_brake_not_for_a_ttc():
     cfg = StrategyConfig()
     ego = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 85.0, 0.0, 0.0, 5.0)
@@ -213,3 +226,8 @@ def test_a_committing_ramp_vehicle_asks_the_follower_to_brake_not_for_a_ttc():
     assert is_lane_change_safe(cfg, ego, (follower,), 0, committing=True)  # 25 >= 21.67
     closer = Detection("main.1", 0, -26.0, 10.0, 5.0)  # 21 m < 21.67
     assert not is_lane_change_safe(cfg, ego, (closer,), 0, committing=True)
+    # pulling away at 3 m/s^2 once in the lane: 5 + 100 / 12 = 13.33 m
+    assert is_lane_change_safe(cfg, ego, (closer,), 0, committing=True, pull_away=3.0)
+    closest = Detection("main.1", 0, -18.3, 10.0, 5.0)  # 13.3 m < 13.33
+    assert not is_lane_change_safe(cfg, ego, (closest,), 0, committing=True, pull_away=3.0)
+    assert not is_lane_change_safe(cfg, ego, (closest,), 0, pull_away=3.0)  # not committing: TTC 1.3 s < 4 s

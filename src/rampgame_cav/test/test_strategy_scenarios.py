@@ -225,6 +225,23 @@ def test_a_ramp_cav_signals_its_merge_until_it_makes_it():
     assert all(d.signal_lane == 0 for d in decisions[:-1])
 
 
+def test_a_ramp_cav_does_not_ask_the_vehicle_it_yields_to_to_make_room():
+    # ego at s = 75 m, 8 m/s; main.1's front 3 m behind its front at 10 m/s: it cannot get min_gap ahead of main.1
+    # before the end of the zone (#19: 72 + 10 + 5 + 5 > 87), so it follows main.1. The bridge would show its
+    # signal to the nearest lane-0 vehicle behind its front, main.1 itself: with zone_end_liveness it does not
+    # (docs/algorithm.md #21), without it it does, and both brake (the traced stand-off of docs/fidelity.md)
+    ego = EgoState("ramp.1", Origin.RAMP, LANE_RAMP, 75.0, 8.0, 0.0, 5.0)
+    behind = (Detection("main.1", 0, -3.0, 2.0, 5.0),)
+    for liveness, signal in ((True, None), (False, 0)):
+        decision = GameTheoryStrategy(StrategyConfig(zone_end_liveness=liveness)).decide(
+            Observation(0, ego, behind))
+        assert decision.games[0].role == Role.FOLLOWER and decision.signal_lane == signal
+    # yielding to a vehicle ahead of its front leaves the signal on: it addresses the one behind
+    ahead = (Detection("main.2", 0, 1.0, 0.0, 5.0),)
+    decision = GameTheoryStrategy().decide(Observation(0, ego, ahead))
+    assert decision.games[0].role == Role.FOLLOWER and decision.signal_lane == 0
+
+
 def test_a_stand_off_at_the_end_of_the_zone_resolves_with_the_mainline_vehicle_first():
     # a ramp vehicle stopped at the end of the zone (front at 87 m, 2 m before the end) and a vehicle stopped
     # 3 m behind its rear in lane 0: the ramp vehicle can no longer get min_gap ahead of it before the end,

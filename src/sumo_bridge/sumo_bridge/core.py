@@ -109,7 +109,8 @@ class StepOutcome:
 class BridgeCore:
     """One scenario run: SUMO, the radar and the V2V channel, advanced step by step."""
 
-    def __init__(self, scenario: ScenarioConfig, work_dir: Path) -> None:
+    def __init__(self, scenario: ScenarioConfig, work_dir: Path, demand: list[Departure] | None = None) -> None:
+        """``demand``: the vehicles to run instead of the ones ``scenario.demand`` draws (a scripted case)."""
         self.scenario = scenario
         self.work_dir = Path(work_dir)
         self.work_dir.mkdir(parents=True, exist_ok=True)
@@ -117,8 +118,8 @@ class BridgeCore:
         net_file = Path(source.net_file) if source.net_file else build_network(source.geometry, self.work_dir)
         self.routes = source.routes()
         self.frame: MergeFrame = build_frame(net_file, self.routes)
-        self.departures: list[Departure] = with_human_driver(departures(scenario.demand, self.frame.mainline_lanes),
-                                                             scenario.bridge.human_vehicle)
+        drawn = departures(scenario.demand, self.frame.mainline_lanes) if demand is None else demand
+        self.departures: list[Departure] = with_human_driver(drawn, scenario.bridge.human_vehicle)
         self._origin = {d.vehicle_id: d.origin for d in self.departures}
         self._cav_ids = {d.vehicle_id for d in self.departures if d.type_id == CAV_TYPE}
         route_file = self.work_dir / "scenario.rou.xml"

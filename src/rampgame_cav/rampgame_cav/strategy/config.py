@@ -57,6 +57,8 @@ class StrategyConfig:
     # end of the merging zone
     zone_end_margin: float = 2.0         # m, a ramp vehicle that cannot merge stops this far before the end
     comfortable_decel: float = 3.0       # m/s^2, braking for the end of the zone starts at this level
+    zone_end_liveness: bool = True       # no signal to a vehicle the ego yields to; a committing ego's follower
+    #                                      falls in behind it pulling away, not behind a standstill (algorithm.md #21)
     # V2V (player identification and the cooperative game)
     identification_timeout_steps: int = 5  # silence for this many steps after an invitation: legacy
     cooperative_info_max_age_steps: int = 10  # shared costs older than this are not used

@@ -71,5 +71,6 @@ class FifoStrategy(GameTheoryStrategy):
                 acceleration = min(acceleration, consensus_acceleration(
                     cfg, ego.s, ego.speed, ego.s + leader.distance, max(0.0, ego.speed + leader.range_rate),
                     leader.length))
-        acceleration, target_lane, signal_lane = self._merge(step, ego, detections, geometry, acceleration)
+        yielding = role == Role.FOLLOWER and leader.distance <= 0  # its virtual leader is the vehicle signalled to
+        acceleration, target_lane, signal_lane = self._merge(step, ego, detections, geometry, acceleration, yielding)
         return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, signal_lane=signal_lane)

@@ -68,6 +68,16 @@ def can_stop_behind(config: StrategyConfig, gap: float, follower_speed: float, e
     return gap >= config.lane_change_min_gap + comfortable_braking_room(config, follower_speed, ego_speed)
 
 
+def can_fall_in_behind(config: StrategyConfig, gap: float, follower_speed: float, ego_speed: float,
+                       pull_away: float) -> bool:
+    """A follower ``gap`` m behind (bumper to bumper), braking at ``comfortable_decel``, and the ego, pulling away
+    from ``ego_speed`` at ``pull_away`` m/s^2 (>= 0), keep ``lane_change_min_gap`` when their speeds meet:
+    ``gap >= min_gap + (v_f - v)^2 / 2(a + b)`` (the closing speed falls at a + b). Two moving vehicles, where
+    :func:`can_stop_behind` has the ego come to a standstill (docs/algorithm.md #21)."""
+    closing = max(0.0, follower_speed - ego_speed)
+    return gap >= config.lane_change_min_gap + closing ** 2 / (2.0 * (max(0.0, pull_away) + config.comfortable_decel))
+
+
 def fits_behind(config: StrategyConfig, front: float, speed: float, predicted_front: float, leader_length: float,
                 last_front: float) -> bool:
     """Whether a lane-0 vehicle (front ``front``, ``speed``) can still be ``min_gap`` behind a ramp vehicle
@@ -80,12 +90,14 @@ def fits_behind(config: StrategyConfig, front: float, speed: float, predicted_fr
 
 
 def is_lane_change_safe(config: StrategyConfig, ego: EgoState, detections: tuple[Detection, ...],
-                        target_lane: int, committing: bool = False) -> bool:
+                        target_lane: int, committing: bool = False, pull_away: float | None = None) -> bool:
     """Gap and TTC to the target lane's leader and follower both acceptable (Module 2's test).
 
     ``committing`` (a ramp vehicle that must otherwise stop at the end of the merging zone): the
-    follower need only be able to brake comfortably behind the ego (:func:`can_stop_behind`) instead
-    of meeting the TTC bound, as a human merging from a standstill expects the car behind to let it in."""
+    follower need only be able to brake comfortably behind the ego instead of meeting the TTC bound, as
+    a human merging from a standstill expects the car behind to let it in: behind the ego pulling away
+    at ``pull_away`` m/s^2 once in the lane (:func:`can_fall_in_behind`), or, with ``pull_away`` None,
+    behind the ego come to a standstill (:func:`can_stop_behind`)."""
     leader, follower = neighbours(detections, target_lane)
     if leader is not None:
         gap = leader.distance - leader.length
@@ -95,7 +107,9 @@ def is_lane_change_safe(config: StrategyConfig, ego: EgoState, detections: tuple
         gap = -follower.distance - ego.length
         follower_speed = max(0.0, ego.speed + follower.range_rate)
         if committing:
-            return can_stop_behind(config, gap, follower_speed, ego.speed)
+            if pull_away is None:
+                return can_stop_behind(config, gap, follower_speed, ego.speed)
+            return can_fall_in_behind(config, gap, follower_speed, ego.speed, pull_away)
         if not is_gap_acceptable(config, gap, follower_speed, follower.range_rate):
             return False
     return True

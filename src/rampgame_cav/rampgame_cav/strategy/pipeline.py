@@ -100,7 +100,10 @@ class GameTheoryStrategy:
                 self.players.record_sent(competitor.track_id, step, ego.s, cost_lead, cost_follow)
         outgoing.extend(_responses(observation.v2v, playing))
 
-        acceleration, target_lane, signal_lane = self._merge(step, ego, detections, geometry, acceleration)
+        # the signal informs the nearest lane-0 vehicle behind the ego's front: not one the ego has chosen to follow
+        yielding = any(g.role == Role.FOLLOWER and c.s <= ego.s for g, c in zip(games, competitors))
+        acceleration, target_lane, signal_lane = self._merge(step, ego, detections, geometry, acceleration,
+                                                             yielding)
         role = Role.FREE
         if games:
             role = Role.FOLLOWER if any(g.role == Role.FOLLOWER for g in games) else Role.LEADER
@@ -116,17 +119,22 @@ class GameTheoryStrategy:
         return None
 
     def _merge(self, step: int, ego: EgoState, detections: tuple[Detection, ...], geometry: Geometry,
-               acceleration: float) -> tuple[float, int | None, int | None]:
+               acceleration: float, yielding: bool = False) -> tuple[float, int | None, int | None]:
         """Module 6 for an unmerged ramp ego: merge when the gap is safe, otherwise do not run past the end of
-        the zone (in the acceleration lane the ego signals its merge until it makes it). Returns the
-        acceleration, the lane to change into and the lane signalled (None: none)."""
+        the zone (in the acceleration lane the ego signals its merge until it makes it, unless, with
+        ``zone_end_liveness``, it is ``yielding`` to the vehicle the signal would ask to make room).
+        Returns the acceleration, the lane to change into and the lane signalled (None: none)."""
         if not is_unmerged_ramp(ego.lane, ego.s, geometry):
             return acceleration, None, None
-        zone_end_braking = stop_before_acceleration(self.config, ego.speed, geometry.merge_zone_length - ego.s)
+        cfg = self.config
+        zone_end_braking = stop_before_acceleration(cfg, ego.speed, geometry.merge_zone_length - ego.s)
         committing = zone_end_braking != math.inf
-        if ego.s >= 0.0 and self._confirmed_safe(step, ego, detections, geometry, 0, committing):
-            return min(acceleration, self._lane_acceleration(ego, detections, 0)), 0, None
-        return min(acceleration, zone_end_braking), None, 0 if ego.s >= 0.0 else None
+        in_lane = self._lane_acceleration(ego, detections, 0)
+        pull_away = clamp_acceleration(cfg, in_lane) if cfg.zone_end_liveness else None
+        if ego.s >= 0.0 and self._confirmed_safe(step, ego, detections, geometry, 0, committing, pull_away):
+            return min(acceleration, in_lane), 0, None
+        signal = ego.s >= 0.0 and not (yielding and cfg.zone_end_liveness)
+        return min(acceleration, zone_end_braking), None, 0 if signal else None
 
     def observe(self, step: int, lane: int, v2v: tuple[V2VMessage, ...]) -> None:
         """The bookkeeping of every step, whatever is decided: the ego's lane changes and its V2V memory."""
@@ -138,10 +146,10 @@ class GameTheoryStrategy:
         self.players.forget_old(step)
 
     def _confirmed_safe(self, step: int, ego: EgoState, detections: tuple[Detection, ...], geometry: Geometry,
-                        target: int, committing: bool = False) -> bool:
+                        target: int, committing: bool = False, pull_away: float | None = None) -> bool:
         """The lane change into ``target`` passed the gap test ``lane_change_confirm_steps`` steps in a row
         (one radar frame that misses a neighbour is not enough) and the cooldown since the last one is over;
-        ``committing``: see :func:`~rampgame_cav.strategy.lanes.is_lane_change_safe`. Never while the
+        ``committing``, ``pull_away``: see :func:`~rampgame_cav.strategy.lanes.is_lane_change_safe`. Never while the
         road's entry is close behind (:func:`~rampgame_cav.strategy.lanes.is_clear_of_entry`)."""
         cfg = self.config
         if step - self._last_lane_change < cfg.lane_change_cooldown_steps \
@@ -149,7 +157,7 @@ class GameTheoryStrategy:
             self._safe_streak = (target, 0)
             return False
         lane, streak = self._safe_streak
-        safe = is_lane_change_safe(cfg, ego, detections, target, committing)
+        safe = is_lane_change_safe(cfg, ego, detections, target, committing, pull_away)
         streak = (streak if lane == target else 0) + 1 if safe else 0
         self._safe_streak = (target, streak)
         return streak >= cfg.lane_change_confirm_steps
