@@ -11,6 +11,7 @@ import pytest
 from rampgame_bringup.cli import main
 
 RUN = ["run", "--mode", "direct", "--duration", "10"]
+SWEEP = ["sweep", "--mode", "direct", "--duration", "10", "--demands", "1400", "--penetrations", "0,0.3"]
 
 
 def _config(tmp_path: Path, text: str) -> str:
@@ -63,6 +64,15 @@ CASES = {
     "composed graph in direct mode": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--graph",
                                                  "composed"], r"--graph composed .* needs --mode ros"),
     "unreadable bag": (lambda d: ["analyze", str(d / "nothing_here")], r"not a readable rosbag2 folder"),
+    "override of an unknown parameter": (
+        lambda d: [*SWEEP, "--set", "demand.rampshare=0.4"],
+        r"unknown scenario parameter 'demand.rampshare' \(did you mean demand.ramp_share"),
+    "override out of range": (lambda d: [*SWEEP, "--set", "v2v.loss=0.2,1.5"], r"v2v.loss must lie in \[0, 1\)"),
+    "override of what the sweep sets per cell": (lambda d: [*SWEEP, "--set", "demand.seed=4"],
+                                                 r"demand.seed is set per cell by the sweep: use --seeds"),
+    "override without a value": (lambda d: [*SWEEP, "--set", "strategy.min_gap="], r"--set expects KEY=VALUE"),
+    "malformed variants file": (lambda d: [*SWEEP, "--variants", _config(d, "variants: {a: 1}\n")],
+                                r"must hold 'variants:', a non-empty list"),
 }
 
 

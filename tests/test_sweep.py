@@ -122,3 +122,24 @@ def test_two_strategies_side_by_side_on_one_baseline(tmp_path):
     twice = _sweep("--demands", "3400", "--penetrations", "0,1", "--duration", "20", "--mode", "direct",
                    "--strategies", "fifo,fifo", "--out", str(out))
     assert twice.returncode == 2 and "twice" in twice.stderr
+
+
+def test_a_grid_per_variant_with_the_overrides_in_results_and_report(tmp_path):
+    out, variants = tmp_path / "sweep", tmp_path / "variants.yaml"
+    variants.write_text("variants:\n  - {}\n  - {vehicles.max_speed: 15.0, strategy.desired_speed: 15.0}\n")
+    done = _sweep("--demands", "1400", "--penetrations", "0,1", "--duration", "20", "--mode", "direct",
+                  "--jobs", "2", "--variants", str(variants), "--set", "v2v.delay_steps=2", "--out", str(out))
+    assert done.returncode == 0, done.stderr
+    rows = list(csv.DictReader(open(out / "results.csv")))
+    assert [(r["variant"], r["penetration"], r["vehicles.max_speed"], r["v2v.delay_steps"]) for r in rows] == \
+        [("0", "0.0", "", "2"), ("0", "1.0", "", "2"), ("1", "0.0", "15.0", "2"), ("1", "1.0", "15.0", "2")]
+    assert all(r["status"] == "ok" for r in rows)
+    # a lower top speed is a slower ramp, in the runs without and with CAVs
+    speed = {(r["variant"], r["penetration"]): float(r["ramp_avg_speed_mps"]) for r in rows}
+    assert speed[("1", "0.0")] < speed[("0", "0.0")] and speed[("1", "1.0")] < 15.01 < speed[("0", "1.0")]
+    assert sorted(p.parent.parent.name for p in out.glob("runs/v*/d*_s1/metrics.json")) == \
+        ["v000", "v000", "v001", "v001"]
+    report = (out / "report.md").read_text()
+    assert "Parameters overridden (variant 0, Tables 4-5): v2v.delay_steps=2." in report
+    assert "## Variants" in report and "| 1 | 1400 | 100% | 1 |" in report
+    assert "vehicles.max_speed=15.0, strategy.desired_speed=15.0, v2v.delay_steps=2 |" in report

@@ -127,6 +127,7 @@ def _names(text: str) -> tuple[str, ...]:
 
 
 def _sweep(args: argparse.Namespace) -> int:
+    from rampgame_bringup.overrides import apply, grid_of, load_variants, parse_set
     from rampgame_bringup.report import write_report
     from rampgame_bringup.sweep import SweepSpec, run_sweep
 
@@ -135,15 +136,20 @@ def _sweep(args: argparse.Namespace) -> int:
         raise ValueError(f"--strategies names a strategy twice: {','.join(names)}")
     bases = {name: _config_from(args, args.demands[0] if args.demands else 1400.0, 0.0, 1, args.out, name)
              for name in names}
+    listed = load_variants(args.variants) if args.variants else [{}]
+    variants = tuple({**listed_one, **set_one} for listed_one in listed
+                     for set_one in grid_of([parse_set(text) for text in args.set]))
     for base in bases.values():
-        for demand in args.demands:
-            base.for_cell(demand, 0.0, 1, args.out).validate()
-        for penetration in args.penetrations:
-            base.for_cell(base.scenario.demand.flow_veh_per_h, penetration, 1, args.out).validate()
+        for variant in variants:
+            varied = apply(base, variant)
+            for demand in args.demands:
+                varied.for_cell(demand, 0.0, 1, args.out).validate()
+            for penetration in args.penetrations:
+                varied.for_cell(varied.scenario.demand.flow_veh_per_h, penetration, 1, args.out).validate()
     if args.jobs < 1:
         raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
     spec = SweepSpec(bases, args.demands, args.penetrations, args.seeds, args.out, args.jobs, args.force,
-                     args.cluster)
+                     args.cluster, variants)
     rows = run_sweep(spec)
     report = write_report(args.out)
     print(report.read_text())
@@ -247,6 +253,12 @@ def build_parser() -> argparse.ArgumentParser:
     sweep.add_argument("--strategies", type=_names, default=(), help="comma-separated strategies to compare on the "
                        "same grid and seeds (e.g. game_theory,game_theory_eco,fifo; each as --strategy takes it, "
                        "--strategy-config applied to all); the report puts them side by side (default: --strategy)")
+    sweep.add_argument("--set", action="append", default=[], metavar="KEY=VALUES",
+                       help="override a parameter for the whole grid, e.g. demand.ramp_share=0.35,0.45 or "
+                            "strategy.comfortable_decel=2.5; several values (or several --set) run the grid once "
+                            "per combination; list values as YAML: demand.drivers.sigma=[[0.4,0.8],[0.5,0.9]]")
+    sweep.add_argument("--variants", type=Path, metavar="FILE", help="YAML 'variants: [{KEY: VALUE, ...}, ...]': the "
+                       "grid once per variant (combined with --set); a sweep writes its own to DIR/variants.yaml")
     sweep.add_argument("--out", type=Path, required=True,
                        help="output folder: runs/, results.csv, report.md, figures; finished runs are kept")
     _add_run_arguments(sweep)

@@ -1,5 +1,5 @@
 """report.md and the plots from results.csv: Tables 4-5 beside the paper's, safety, figures, and with several
-strategies in one sweep, the strategies side by side."""
+strategies in one sweep, the strategies side by side; with several parameter variants, the variants side by side."""
 
 from __future__ import annotations
 
@@ -14,7 +14,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from rampgame_bringup.sweep import read_csv  # noqa: E402
+from rampgame_bringup.overrides import describe, load_variants  # noqa: E402
+from rampgame_bringup.sweep import VARIANTS_FILE, read_csv  # noqa: E402
 
 LEVELS = {3400.0: "Congested", 2400.0: "Moderate", 1400.0: "Light"}
 PENETRATIONS = (0.0, 0.3, 0.7, 1.0)
@@ -56,6 +57,11 @@ def _fmt(mean: float, ci: float, digits: int = 2) -> str:
     if math.isnan(mean):
         return "n/a"
     return f"{mean:.{digits}f}" + (f" ± {ci:.{digits}f}" if ci else "")
+
+
+def _number(value, spec: str, missing: str = "n/a") -> str:
+    """``value`` formatted, or ``missing`` where results.csv holds no number (a metric that was never finite)."""
+    return format(value, spec) if isinstance(value, float) else missing
 
 
 def _table(rows: list[dict], quantity: str, paper: dict, unit: str, better: str, demands: list[float]) -> list[str]:
@@ -109,8 +115,10 @@ def cell_runs(rows: list[dict], demand: float, penetration: float, strategy: str
 def write_report(out: Path) -> Path:
     """report.md and the PNG figures of a sweep folder."""
     all_rows = read_csv(out / "results.csv")
+    variants = _variants(out)
     strategies = strategies_of(all_rows)
-    rows = of_strategy(all_rows, strategies[0]) if strategies else all_rows  # Tables 4-5: the first strategy
+    first_variant = [r for r in all_rows if r["variant"] == 0]
+    rows = of_strategy(first_variant, strategies[0]) if strategies else first_variant  # Tables 4-5
     demands = sorted({r["demand"] for r in all_rows}, reverse=True)
     seeds = sorted({int(r["seed"]) for r in all_rows})
     failed = [r for r in all_rows if r["status"] != "ok"]
@@ -124,11 +132,13 @@ def write_report(out: Path) -> Path:
              f"Sweep wall time: {wall_file.read_text().strip()} s." if wall_file.exists() else "", "",
              f"SUMO's drivers yield to CAVs that signal a merge (bridge.humans_yield_to_cavs): "
              f"{sorted({str(r.get('humans_yield_to_cavs', 'n/a')) for r in all_rows if r['status'] == 'ok'})}.", "",
+             f"Parameters overridden (variant 0, Tables 4-5): {describe(variants[0])}." if variants else "",
+             "" if len(variants) < 2 else f"Variants: {len(variants)} (side by side at the end).", "",
              "Each cell: ours (the paper's value in brackets); with several seeds, mean ± 95 % CI. "
              "Changes are against our own 0 % baseline (the paper's against its own).", "",
              "## Table 4: average speed (VMT / VHT)", ""]
     lines += _table(rows, "avg_speed_mps", PAPER_SPEED, "m/s", "higher", demands)
-    lines += ["## Table 5: fuel, MOVES operating-mode method", ""]
+    lines += ["## Table 5: fuel, MOVES operating modes as MOVESTAR computes them (docs/scenario.md, \"Fuel\")", ""]
     lines += _table(rows, "fuel_g_per_mile", PAPER_FUEL, "g/mile", "lower", demands)
     lines += ["## Fuel, SUMO HBEFA4 (PC_petrol_Euro-4), for comparison", ""]
     lines += _table(rows, "fuel_g_per_mile_hbefa", {}, "g/mile", "lower", demands)
@@ -138,14 +148,15 @@ def write_report(out: Path) -> Path:
               "rejected | sim s | wall s |",
               "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in all_rows:
+        label = (r["strategy"] or "-") + (f" (v{int(r['variant'])})" if len(variants) > 1 else "")
         if r["status"] != "ok":
-            lines.append(f"| {r['strategy'] or '-'} | {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | "
+            lines.append(f"| {label} | {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | "
                          f"{r['status']}: see {r['run_dir']}/run.log | | | | | | | | | | |")
             continue
-        lines.append(f"| {r['strategy'] or '-'} | {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | "
+        lines.append(f"| {label} | {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | "
                      f"{int(r['collisions'])} "
                      f"({int(r['cav_collisions'])}) | {int(r['teleports'])} | {int(r['emergency_brakes'])} | "
-                     f"{r['min_ttc_s']:.2f} | {int(r['merged'])} ({int(r['merged_within_zone'])}) | "
+                     f"{_number(r['min_ttc_s'], '.2f', 'none closing')} | {int(r['merged'])} ({int(r['merged_within_zone'])}) | "
                      f"{r['max_zone_end_wait_s']:.1f} ({r['cav_max_zone_end_wait_s']:.1f}) | "
                      f"{int(r['uncommanded_lane_changes'])} | "
                      f"{int(r['fallback_steps'])} | {int(r['rejected_commands'])} | {r['sim_time_s']:.0f} | "
@@ -153,11 +164,13 @@ def write_report(out: Path) -> Path:
     lines += ["", "## Figures", "", "![speed](fig4_speed.png)", "", "![fuel](fig5_fuel.png)", "",
               "![lines](vs_penetration.png)", "", "![time-space](time_space.png)", ""]
     _bars(rows, demands, "avg_speed_mps", PAPER_SPEED, "average speed (m/s)", out / "fig4_speed.png")
-    _bars(rows, demands, "fuel_g_per_mile", PAPER_FUEL, "fuel (g/mile, MOVES)", out / "fig5_fuel.png")
+    _bars(rows, demands, "fuel_g_per_mile", PAPER_FUEL, "fuel (g/mile, MOVESTAR)", out / "fig5_fuel.png")
     _lines(rows, demands, out / "vs_penetration.png")
     _time_space(rows, demands, out / "time_space.png")
     if len(strategies) > 1:
-        lines += _comparison(all_rows, strategies, demands)
+        lines += _comparison(first_variant, strategies, demands)
+    if len(variants) > 1:
+        lines += _variant_table(all_rows, variants, demands)
         _strategy_bars(all_rows, strategies, demands, out / "strategies.png")
     report = out / "report.md"
     report.write_text("\n".join(lines) + "\n")
@@ -166,6 +179,32 @@ def write_report(out: Path) -> Path:
 
 COMPARED = (("ramp_avg_speed_mps", "ramp speed m/s", 2), ("mainline_avg_speed_mps", "mainline speed m/s", 2),
             ("ramp_fuel_g_per_mile", "ramp fuel g/mile", 1), ("mainline_fuel_g_per_mile", "mainline fuel g/mile", 1))
+
+
+def _variants(out: Path) -> list[dict]:
+    """The sweep's variants (VARIANTS_FILE, written when it overrides parameters; [] when it does not)."""
+    path = out / VARIANTS_FILE
+    return load_variants(path) if path.exists() else []
+
+
+def _variant_table(rows: list[dict], variants: list[dict], demands: list[float]) -> list[str]:
+    """Every variant's overrides and its speeds and fuel per cell (the first strategy; mean ± 95 % CI)."""
+    lines = ["", "## Variants", "", "| variant | demand | CAVs | runs | ramp speed m/s | mainline speed m/s | "
+             "ramp fuel g/mile | mainline fuel g/mile | parameters |", "|---|---|---|---|---|---|---|---|---|"]
+    first = strategies_of(rows)[:1] or [""]
+    for index, variant in enumerate(variants):
+        for demand in demands:
+            for penetration in sorted({r["penetration"] for r in rows}):
+                runs = [r for r in cell_runs(rows, demand, penetration, first[0] if penetration > 0 else "")
+                        if r["variant"] == index]
+                if not runs:
+                    continue
+                cells = [_fmt(*mean_ci([r[c] for r in runs]), digits)
+                         for c, digits in (("ramp_avg_speed_mps", 2), ("mainline_avg_speed_mps", 2),
+                                           ("ramp_fuel_g_per_mile", 1), ("mainline_fuel_g_per_mile", 1))]
+                lines.append(f"| {index} | {demand:g} | {penetration:.0%} | {len(runs)} | {' | '.join(cells)} | "
+                             f"{describe(variant)} |")
+    return lines + [""]
 
 
 def _comparison(rows: list[dict], strategies: list[str], demands: list[float]) -> list[str]:

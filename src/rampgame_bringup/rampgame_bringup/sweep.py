@@ -1,5 +1,6 @@
 """The paper's grid: every (demand, penetration, seed) as a run in a fresh process of its own, for one
-strategy or several side by side (the all-legacy baseline, which runs no strategy, once for all).
+strategy or several side by side (the all-legacy baseline, which runs no strategy, once for all), and
+once per variant of the parameters (``--set``, variant files: :mod:`rampgame_bringup.overrides`).
 
 Runs go in parallel (``jobs`` local processes, or the workers of a Dask distributed scheduler
 with ``cluster``), each ROS run on a DDS domain of its own; a run that fails is reported with
@@ -19,12 +20,15 @@ import signal
 import subprocess
 import sys
 import time
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
 
+import yaml
+
 from rampgame_bringup.fresh_process import start_run
+from rampgame_bringup.overrides import Variant, apply
 from rampgame_bringup.runner import RunConfig
 
 CSV_COLUMNS = [
@@ -35,19 +39,21 @@ CSV_COLUMNS = [
     "mainline_stops_per_vehicle", "merged", "merged_within_zone", "min_ttc_s", "collisions", "cav_collisions",
     "teleports", "cav_teleports", "emergency_brakes", "cav_emergency_brakes", "clamped_commands", "vehicles_inserted",
     "vehicles_arrived", "fallback_steps", "rejected_commands", "uncommanded_lane_changes", "max_zone_end_wait_s",
-    "cav_max_zone_end_wait_s", "humans_yield_to_cavs", "sim_time_s", "wall_time_s", "mode", "run_dir",
-]
+    "cav_max_zone_end_wait_s", "humans_yield_to_cavs", "sim_time_s", "wall_time_s", "mode", "run_dir", "variant",
+]  # then one column per overridden parameter, named by its key
 CLUSTER_CONNECT_TIMEOUT_S = 10  # s to reach the scheduler
+VARIANTS_FILE = "variants.yaml"  # a sweep's variants, in its output folder (the format --variants reads)
 
 
 @dataclass(frozen=True)
 class Cell:
-    """One run of a sweep: a strategy ("" without CAVs) at a demand, penetration and seed."""
+    """One run of a sweep: a strategy ("" without CAVs) at a demand, penetration and seed, in a variant."""
 
     strategy: str
     demand: float
     penetration: float
     seed: int
+    variant: int = 0
 
 
 @dataclass(frozen=True)
@@ -56,6 +62,7 @@ class SweepSpec:
 
     ``bases`` maps a strategy's name (as the user gave it: a preset keeps its name) to its base run; the
     first is the reference of the report's Tables 4-5. Runs without CAVs run no strategy: once, with the first.
+    The grid runs once per variant (parameter overrides of every base; the first: the report's Tables 4-5).
     """
 
     bases: dict[str, RunConfig]
@@ -66,32 +73,48 @@ class SweepSpec:
     jobs: int
     force: bool = False
     cluster: str | None = None  # address of a Dask scheduler (tcp://host:port); None: local processes
+    variants: tuple[Variant, ...] = ({},)
 
     def cells(self) -> list[Cell]:
         """Every run of the grid, slowest (congested, many CAVs) first for a better ETA."""
         names = list(self.bases)
-        grid = [Cell(name if penetration > 0 else "", demand, penetration, seed)
-                for demand, penetration, seed in itertools.product(self.demands, self.penetrations, self.seeds)
+        grid = [Cell(name if penetration > 0 else "", demand, penetration, seed, variant)
+                for variant, demand, penetration, seed in itertools.product(
+                    range(len(self.variants)), self.demands, self.penetrations, self.seeds)
                 for name in (names if penetration > 0 else names[:1])]
-        return sorted(grid, key=lambda c: (-c.demand, -c.penetration, c.seed, names.index(c.strategy or names[0])))
+        return sorted(grid, key=lambda c: (-c.demand, -c.penetration, c.seed, c.variant,
+                                           names.index(c.strategy or names[0])))
 
     def base_of(self, cell: Cell) -> RunConfig:
-        """The base run of a cell's strategy (the first strategy's for a run without CAVs)."""
-        return self.bases[cell.strategy or next(iter(self.bases))]
+        """The base run of a cell's strategy (the first strategy's for a run without CAVs), in its variant."""
+        return apply(self.bases[cell.strategy or next(iter(self.bases))], self.variants[cell.variant])
 
     def folder_of(self, cell: Cell) -> Path:
-        """Folder of one run: ``runs/d…_p…_s…``, under the strategy's name when several are compared."""
-        name = f"d{cell.demand:g}_p{cell.penetration:g}_s{cell.seed}"
+        """Folder of one run: ``runs/d…_p…_s…``, under the strategy's name when several are compared and under
+        ``vNNN`` (the variant's index) when there are several variants."""
+        folder = self.out / "runs"
         if len(self.bases) > 1:
-            return self.out / "runs" / (cell.strategy or "no_cavs") / name
-        return self.out / "runs" / name
+            folder /= cell.strategy or "no_cavs"
+        if len(self.variants) > 1:
+            folder /= f"v{cell.variant:03d}"
+        return folder / f"d{cell.demand:g}_p{cell.penetration:g}_s{cell.seed}"
+
+    def override_keys(self) -> list[str]:
+        """Every parameter some variant overrides, sorted (results.csv's last columns)."""
+        return sorted({key for variant in self.variants for key in variant})
 
 
-def row_of(metrics: dict, cell: Cell, folder: Path) -> dict:
-    """One results.csv row from a metrics.json document."""
+def _identity(spec: SweepSpec, cell: Cell) -> dict:
+    """The columns that say which run a row is: its cell, its variant and the values the variant overrides."""
+    return {"demand": cell.demand, "penetration": cell.penetration, "seed": cell.seed, "strategy": cell.strategy,
+            "variant": cell.variant, **spec.variants[cell.variant]}
+
+
+def row_of(metrics: dict, identity: dict, folder: Path) -> dict:
+    """One results.csv row from a metrics.json document (``identity``: the run's cell and variant columns)."""
     r, m = metrics["ramp"], metrics["mainline"]
     return {
-        "demand": cell.demand, "penetration": cell.penetration, "seed": cell.seed, "strategy": cell.strategy,
+        **identity,
         "status": "ok",
         "ramp_avg_speed_mps": r["avg_speed_mps"], "mainline_avg_speed_mps": m["avg_speed_mps"],
         "ramp_fuel_g_per_mile": r["fuel_g_per_mile"], "mainline_fuel_g_per_mile": m["fuel_g_per_mile"],
@@ -133,23 +156,26 @@ def _one(spec: SweepSpec, cell: Cell) -> dict:
             finally:
                 _RUNNING.discard(process)
         if code != 0 or not metrics_file.exists():
-            return {"demand": cell.demand, "penetration": cell.penetration, "seed": cell.seed,
-                    "strategy": cell.strategy, "status": f"failed ({code})", "run_dir": str(folder)}
-    return row_of(json.loads(metrics_file.read_text()), cell, folder)
+            return {**_identity(spec, cell), "status": f"failed ({code})", "run_dir": str(folder)}
+    return row_of(json.loads(metrics_file.read_text()), _identity(spec, cell), folder)
 
 
 def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
     """Run the grid and write results.csv; returns the rows (failed runs included)."""
     cells = spec.cells()
     spec.out.mkdir(parents=True, exist_ok=True)
+    if spec.override_keys():
+        (spec.out / VARIANTS_FILE).write_text(yaml.safe_dump({"variants": [dict(v) for v in spec.variants]},
+                                                             sort_keys=False))
     rows, start = [], time.monotonic()
     if spec.cluster:
         _run_on_cluster(spec, cells, rows, start, progress)
     else:
         _run_locally(spec, cells, rows, start, progress)
     names = list(spec.bases)
-    rows.sort(key=lambda r: (r["demand"], r["penetration"], names.index(r["strategy"] or names[0]), r["seed"]))
-    write_csv(spec.out / "results.csv", rows)
+    rows.sort(key=lambda r: (r["variant"], r["demand"], r["penetration"], names.index(r["strategy"] or names[0]),
+                             r["seed"]))
+    write_csv(spec.out / "results.csv", rows, spec.override_keys())
     (spec.out / "sweep_wall_time_s.txt").write_text(f"{time.monotonic() - start:.1f}\n")
     return rows
 
@@ -207,18 +233,19 @@ def _collect(completed: Iterable, rows: list[dict], total: int, start: float, pr
             print(f"  run failed, log: {row['run_dir']}/run.log", file=progress, flush=True)
 
 
-def write_csv(path: Path, rows: list[dict]) -> None:
-    """results.csv, one row per run."""
+def write_csv(path: Path, rows: list[dict], override_keys: Sequence[str] = ()) -> None:
+    """results.csv, one row per run: :data:`CSV_COLUMNS`, then a column per overridden parameter."""
     tmp = path.with_suffix(".tmp")
     with open(tmp, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=CSV_COLUMNS, extrasaction="ignore")
+        writer = csv.DictWriter(f, fieldnames=[*CSV_COLUMNS, *override_keys], extrasaction="ignore")
         writer.writeheader()
         writer.writerows(rows)
     tmp.replace(path)
 
 
 def read_csv(path: Path) -> list[dict]:
-    """Rows of a results.csv (numbers parsed; ``strategy`` "" where an older file has no such column)."""
+    """Rows of a results.csv (numbers parsed; ``strategy`` "" and ``variant`` 0 where an older file has no such
+    column)."""
     def parse(key: str, value: str):
         if key == "strategy":
             return value
@@ -227,4 +254,5 @@ def read_csv(path: Path) -> list[dict]:
         except ValueError:
             return value
     with open(path, newline="") as f:
-        return [{"strategy": "", **{k: parse(k, v) for k, v in row.items()}} for row in csv.DictReader(f)]
+        return [{"strategy": "", "variant": 0.0, **{k: parse(k, v) for k, v in row.items()}}
+                for row in csv.DictReader(f)]
