@@ -43,9 +43,9 @@ def executable(package: str, name: str) -> list[str]:
     return [str(launch_script().parents[1] / "ros_ws" / "install" / package / "lib" / package / name)]
 
 
-def _add_run_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("--mode", choices=MODES, default="ros", help="ros: the DDS graph (see --graph); "
-                        "direct: bridge core and agents in this process (default ros)")
+def _add_run_arguments(parser: argparse.ArgumentParser, mode: str = "ros") -> None:
+    parser.add_argument("--mode", choices=MODES, default=mode, help="ros: the DDS graph (see --graph); "
+                        f"direct: bridge core and agents in this process (default {mode})")
     parser.add_argument("--duration", type=float, default=1800.0, help="demand window, s (default 1800)")
     parser.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
     parser.add_argument("--strategy", default="game_theory", help="strategy: game_theory, fifo, the preset "
@@ -160,6 +160,26 @@ def _sweep(args: argparse.Namespace) -> int:
     return 1 if failed else 0
 
 
+def _sensitivity(args: argparse.Namespace) -> int:
+    from rampgame_bringup.sensitivity import StudySpec, load_factors, run_study
+
+    factors = tuple(load_factors(args.factors or default_factors_file()))
+    if args.jobs < 1:
+        raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
+    spec = StudySpec(_config_from(args, args.demand, 0.0, args.seed, args.out), factors, args.out,
+                     args.trajectories, args.levels, args.seed, args.demand, args.jobs, args.cluster)
+    spec.validate()
+    print(run_study(spec).read_text())
+    return 0
+
+
+def default_factors_file() -> Path:
+    """The shipped factors of the sensitivity study (config/sensitivity.yaml of rampgame_bringup)."""
+    from ament_index_python.packages import get_package_share_directory
+
+    return Path(get_package_share_directory("rampgame_bringup")) / "config" / "sensitivity.yaml"
+
+
 def _report(args: argparse.Namespace) -> int:
     from rampgame_bringup.report import write_report
 
@@ -263,6 +283,23 @@ def build_parser() -> argparse.ArgumentParser:
                        help="output folder: runs/, results.csv, report.md, figures; finished runs are kept")
     _add_run_arguments(sweep)
     sweep.set_defaults(handler=_sweep)
+
+    study = sub.add_parser("sensitivity", help="Morris elementary effects of the inputs the paper does not give "
+                           "on the congested row's gains, through the sweep (docs/fidelity.md, \"What decides the "
+                           "gains\")")
+    study.add_argument("--factors", type=Path, help="factors YAML (default: the shipped config/sensitivity.yaml)")
+    study.add_argument("--trajectories", type=int, default=4, help="Morris trajectories, each on its own seed "
+                       "(default 4)")
+    study.add_argument("--levels", type=int, default=4, help="Morris grid levels, even (default 4)")
+    study.add_argument("--seed", type=int, default=1, help="the design's seed and the first trajectory's (default 1)")
+    study.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400, the congested row)")
+    study.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel runs (default: cores)")
+    study.add_argument("--cluster", metavar="ADDRESS", default=None, help="run on the Dask scheduler at ADDRESS, as "
+                       "rampgame sweep --cluster does (docs/cluster.md)")
+    study.add_argument("--out", type=Path, required=True, help="output folder: a sweep per trajectory, design.csv, "
+                       "effects.json, tornado.png, sensitivity.md; finished runs are kept")
+    _add_run_arguments(study, mode="direct")
+    study.set_defaults(handler=_sensitivity)
 
     report = sub.add_parser("report", help="rebuild report.md and plots from DIR/results.csv")
     report.add_argument("dir", type=Path, help="a sweep's output folder (with results.csv)")

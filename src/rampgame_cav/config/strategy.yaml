@@ -22,6 +22,7 @@
       d2e_mode: "predicted"
       legacy_competitor_model: "complementary"
       eco_weight: 0.0
+      mobility_weight: 1.0
       lane_change_min_gap: 5.0
       lane_change_time_gap: 0.5
       lane_change_min_ttc: 4.0
@@ -29,5 +30,6 @@
       lane_change_cooldown_steps: 50
       zone_end_margin: 2.0
       comfortable_decel: 3.0
+      zone_end_liveness: true
       identification_timeout_steps: 5
       cooperative_info_max_age_steps: 10

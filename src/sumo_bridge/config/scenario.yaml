@@ -41,6 +41,12 @@
     scenario.demand.drivers.lc_impatience:
     - 0.0
     - 0.0
+    scenario.demand.drivers.lc_speed_gain:
+    - 1.0
+    - 1.0
+    scenario.demand.drivers.lc_strategic:
+    - 1.0
+    - 1.0
     scenario.vehicles.accel: 3.0
     scenario.vehicles.decel: 5.0
     scenario.vehicles.emergency_decel: 9.0

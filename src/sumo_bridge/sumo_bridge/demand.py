@@ -29,7 +29,9 @@ class DriverTypeRange:
     """Uniform ranges ``(low, high)`` of the legacy drivers' SUMO parameters.
 
     Defaults are the baseline calibration of docs/scenario.md (sigma, lcCooperative and
-    lcAssertive fitted so that the all-legacy runs approach the paper's baseline speeds).
+    lcAssertive fitted so that the all-legacy runs approach the paper's baseline speeds);
+    lcSpeedGain and lcStrategic are SUMO's defaults (1), drawn from a stream of their own so that
+    setting them leaves the other parameters' draws as they were.
     """
 
     speed_factor: tuple[float, float] = (0.9, 1.1)
@@ -37,6 +39,8 @@ class DriverTypeRange:
     lc_cooperative: tuple[float, float] = (0.5, 1.0)
     lc_assertive: tuple[float, float] = (0.3, 0.3)
     lc_impatience: tuple[float, float] = (0.0, 0.0)
+    lc_speed_gain: tuple[float, float] = (1.0, 1.0)
+    lc_strategic: tuple[float, float] = (1.0, 1.0)
 
     def __post_init__(self) -> None:
         for name, (low, high) in self.__dict__.items():
@@ -48,6 +52,9 @@ class DriverTypeRange:
             raise ValueError(f"drivers.sigma must lie in [0, 1], got {self.sigma}")
         if not (0.0 <= self.lc_cooperative[0] and self.lc_cooperative[1] <= 1.0):
             raise ValueError(f"drivers.lc_cooperative must lie in [0, 1], got {self.lc_cooperative}")
+        for name in ("lc_assertive", "lc_speed_gain", "lc_strategic"):
+            if getattr(self, name)[0] <= 0:
+                raise ValueError(f"drivers.{name} must be > 0, got {getattr(self, name)}")
 
 
 @dataclass(frozen=True)
@@ -166,12 +173,18 @@ def with_human_driver(deps: list[Departure], vehicle_id: str) -> list[Departure]
 
 def driver_type_parameters(spec: DemandSpec) -> list[dict[str, float]]:
     """The SUMO parameters of the ``spec.driver_types`` legacy driver types, drawn from the seed."""
-    rng = _stream(spec.seed, _STREAM_DRIVERS + 100)
     d = spec.drivers
-    ranges = (("speedFactor", d.speed_factor), ("sigma", d.sigma), ("lcCooperative", d.lc_cooperative),
-              ("lcAssertive", d.lc_assertive), ("lcImpatience", d.lc_impatience))
-    return [{name: round(float(rng.uniform(*bounds)), 4) for name, bounds in ranges}
-            for _ in range(spec.driver_types)]
+    draws = []
+    for stream, ranges in ((_STREAM_DRIVERS + 100, (("speedFactor", d.speed_factor), ("sigma", d.sigma),
+                                                    ("lcCooperative", d.lc_cooperative),
+                                                    ("lcAssertive", d.lc_assertive),
+                                                    ("lcImpatience", d.lc_impatience))),
+                           (_STREAM_DRIVERS + 200, (("lcSpeedGain", d.lc_speed_gain),
+                                                    ("lcStrategic", d.lc_strategic)))):
+        rng = _stream(spec.seed, stream)
+        draws.append([{name: round(float(rng.uniform(*bounds)), 4) for name, bounds in ranges}
+                      for _ in range(spec.driver_types)])
+    return [{**first, **second} for first, second in zip(*draws)]
 
 
 def cav_lane_change_parameters(spec: DemandSpec) -> dict[str, float]:

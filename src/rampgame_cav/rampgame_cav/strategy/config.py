@@ -48,6 +48,7 @@ class StrategyConfig:
     d2e_mode: str = "predicted"          # Eq. 5 on the predicted ("predicted") or present state ("current")
     legacy_competitor_model: str = "complementary"  # a legacy competitor's assumed reply (Table 1; algorithm.md #7)
     eco_weight: float = 0.0              # w_eco of the eco term in Eq. 7-8 (0: the paper's game; algorithm.md #20)
+    mobility_weight: float = 1.0         # weight of Mobility in Eq. 7-8 (1: the paper's sum of unit weights)
     # lane changes (conflict avoidance and merging)
     lane_change_min_gap: float = 5.0     # m, minimum gap to the target lane's leader and follower
     lane_change_time_gap: float = 0.5    # s, the gap must also exceed this times the follower's speed
@@ -80,7 +81,7 @@ class StrategyConfig:
                 raise ValueError(f"strategy.{name} must be > 0, got {getattr(self, name)}")
         non_negative = ("time_gap", "min_gap", "consensus_gamma", "safe_distance", "safe_distance_time_gap",
                         "lane_change_min_gap", "lane_change_time_gap", "lane_change_min_ttc", "zone_end_margin",
-                        "eco_weight")
+                        "eco_weight", "mobility_weight")
         for name in non_negative:
             if getattr(self, name) < 0:
                 raise ValueError(f"strategy.{name} must be >= 0, got {getattr(self, name)}")

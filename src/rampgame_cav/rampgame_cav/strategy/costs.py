@@ -93,10 +93,12 @@ def eco(fuel_action: float, fuel_steady: float) -> float:
 
 
 def cost_mainline(risk: float, mobility_term: float, weighted_eco: float = 0.0) -> float:
-    """Eq. 7: ``Cost^ML = risk_1 + Mobility`` (+ ``w_eco * Eco``, 0 in the paper's game)."""
+    """Eq. 7: ``Cost^ML = risk_1 + Mobility`` (+ ``w_eco * Eco``, 0 in the paper's game); ``mobility_term`` comes
+    weighted (``mobility_weight``, 1 in the paper's game)."""
     return risk + mobility_term + weighted_eco
 
 
 def cost_ramp(risk: float, d2e: float, mobility_term: float, weighted_eco: float = 0.0) -> float:
-    """Eq. 8: ``Cost^Ramp = (risk_1 + risk_d2e) / 2 + Mobility`` (+ ``w_eco * Eco``, 0 in the paper's game)."""
+    """Eq. 8: ``Cost^Ramp = (risk_1 + risk_d2e) / 2 + Mobility`` (+ ``w_eco * Eco``, 0 in the paper's game);
+    ``mobility_term`` comes weighted as in :func:`cost_mainline`."""
     return (risk + d2e) / 2.0 + mobility_term + weighted_eco

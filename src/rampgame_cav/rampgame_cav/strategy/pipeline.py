@@ -241,8 +241,8 @@ class GameTheoryStrategy:
         competitor_leading = predicted(competitor.s, competitor.speed, c_lead, horizon)
         risk_lead = risk_1(cfg, ego_leading[0], ego_leading[1], ego.length, *competitor_following)
         risk_follow = risk_1(cfg, competitor_leading[0], competitor_leading[1], competitor.length, *ego_following)
-        mobility_lead = mobility(cfg, ego.speed, ego_leading[1])
-        mobility_follow = mobility(cfg, ego.speed, ego_following[1])
+        mobility_lead = cfg.mobility_weight * mobility(cfg, ego.speed, ego_leading[1])
+        mobility_follow = cfg.mobility_weight * mobility(cfg, ego.speed, ego_following[1])
         eco_lead = eco_follow = 0.0
         if cfg.eco_weight > 0:
             moves = passenger_car()
