@@ -79,37 +79,6 @@ def test_a_runs_g_per_mile_is_movestars_own_from_its_trajectories(tmp_path):
         metrics["ramp"]["fuel_g_per_mile"]
 
 
-def test_the_trace_of_a_vehicle_is_its_mean_speed_in_each_second_it_was_seen_in():
-    # steps of 0.25 s (4 per second): "a" from step 2 to 9, "b" from 0 to 3. Second 0 = steps 0-3, 1 = 4-7, 2 = 8-11.
-    collector = MetricsCollector(0.25, 89.0)
-    speeds = {"a": {2: 1.0, 3: 3.0, 4: 4.0, 5: 4.0, 6: 6.0, 7: 6.0, 8: 10.0, 9: 12.0},
-              "b": {0: 2.0, 1: 2.0, 2: 5.0, 3: 7.0}}
-    for step in range(10):
-        ids = [v for v in ("a", "b") if step in speeds[v]]
-        collector.observe(step, ids, [0] * len(ids), [0] * len(ids), [step * 2.0] * len(ids),
-                          [speeds[v][step] for v in ids], [True] * len(ids))
-    # a: (1 + 3) / 2 = 2, (4 + 4 + 6 + 6) / 4 = 5, (10 + 12) / 2 = 11 (the second under way); b: 16 / 4 = 4
-    assert collector.traces == {"a": [2.0, 5.0, 11.0], "b": [4.0]}
-    # positions: the vehicle's first step of each second (t = 0.5, 1.0, 2.0 s for a)
-    assert [t for t, _, _ in collector.positions["a"]] == [0.5, 1.0, 2.0]
-    # fuel per mile over the traces' own distance: 18 m for a and 4 m for b
-    assert collector.result(MOVES)["mainline"]["fuel_g_per_mile"] == pytest.approx(
-        (MOVES.fuel_grams(np.array([2.0, 5.0, 11.0])) + MOVES.fuel_grams(np.array([4.0]))) / (22.0 / 1609.34))
-
-
-def test_zone_end_waits_of_any_vehicle_and_of_cavs():
-    # a human stands at the end of a 200 m zone for steps 0..100 (2 s), a CAV beside it for steps 10..60 (1 s)
-    collector = MetricsCollector(0.02, 200.0)
-    for step in range(120):
-        human_speed = 0.0 if step <= 100 else 2.0
-        cav_speed = 0.0 if 10 <= step <= 60 else 2.0
-        collector.observe(step, ["ramp.1", "ramp.2"], [1, 1], [-1, -1], [199.0, 190.0], [human_speed, cav_speed],
-                          [False, True])
-    safety = collector.result(MOVES)["safety"]
-    assert safety["max_zone_end_wait_s"] == pytest.approx(2.0)
-    assert safety["cav_max_zone_end_wait_s"] == pytest.approx(1.0)
-
-
 def test_confidence_interval():
     mean, half = mean_ci([10.0, 12.0, 14.0])
     # mean 12, s = 2, t(0.975, 2) = 4.303: 4.303 * 2 / sqrt(3) = 4.969

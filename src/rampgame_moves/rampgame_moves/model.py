@@ -22,7 +22,7 @@ from pathlib import Path
 import numpy as np
 from ament_index_python.packages import get_package_share_directory
 
-MPS_TO_MPH = 3600.0 / 1609.344
+MPS_TO_MPH = 2.23693629    # OMCal.m's c1: m/s to mph and m/s^2 to mph/s (3600 / 1609.344 to 9e-10)
 METERS_PER_MILE = 1609.34  # MOVESTAR.m's c1 (the international mile is 1609.344 m: 2.5 ppm)
 FUEL_PER_CO2 = (12.0 / 44.0) / (12.0 / 13.78)  # g gasoline per g CO2 (carbon fractions)
 PASSENGER_CAR = 21
@@ -93,14 +93,14 @@ class MovesModel:
 
     def fuel_rate(self, speed: np.ndarray, accel: np.ndarray) -> np.ndarray:
         """Fuel (g of gasoline per s) of states of known speed (m/s) and acceleration (m/s^2)."""
-        modes = self._modes(np.asarray(speed, float), np.asarray(accel, float))
+        modes = self._modes(np.asarray(speed), np.asarray(accel))
         return np.array([self.co2_g_per_h[m] for m in modes.tolist()]) / 3600.0 * FUEL_PER_CO2
 
     def co2_grams(self, speed: np.ndarray) -> float:
         """CO2 (g) of a 1 Hz speed trace."""
         if len(speed) == 0:
             return 0.0
-        rates = np.array([self.co2_g_per_h[m] for m in self.operating_modes(np.asarray(speed, float))])
+        rates = np.array([self.co2_g_per_h[m] for m in self.operating_modes(np.asarray(speed))])
         return float(rates.sum() / 3600.0)
 
     def fuel_grams(self, speed: np.ndarray) -> float:
@@ -112,7 +112,7 @@ class MovesModel:
         (a sample's speed times one second), as ``MOVESTAR.m``'s emission factor; NaN for no distance."""
         grams, meters = [], []
         for trace in traces:
-            trace = np.asarray(trace, float)
+            trace = np.asarray(trace)
             grams.append(self.fuel_grams(trace))
             meters.append(math.fsum(trace))
         distance = math.fsum(meters)

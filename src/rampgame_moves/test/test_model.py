@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rampgame_moves import FUEL_PER_CO2, METERS_PER_MILE, MovesModel
-from rampgame_moves.model import movestar_acceleration
+from rampgame_moves import FUEL_PER_CO2, METERS_PER_MILE, MPS_TO_MPH, MovesModel
+from rampgame_moves.model import data_dir, movestar_acceleration
 
 MOVES = MovesModel.load()
 
@@ -69,7 +69,7 @@ def test_braking_is_this_second_at_minus_two_mph_per_s_or_the_two_previous_below
     speed = np.array([20.0, 20.0, 19.5, 19.0, 19.0, 19.0])  # a = [0, -0.25, -0.5, -0.25, 0, 0]
     assert 0 not in MOVES.operating_modes(speed).tolist()
     # at -2 mph/s or below a second is braking at once, above it not (second 2: no history yet)
-    mph = 3600 / 1609.344
+    mph = MPS_TO_MPH
     for mphps, braking in ((-2.05, True), (-1.95, False)):
         speed = np.array([20.0, 20.0, 20.0 + 2 * mphps / mph])  # a = [0, mphps / mph, 0]
         assert (MOVES.operating_modes(speed)[1] == 0) == braking
@@ -107,3 +107,68 @@ def test_a_trace_and_its_states_agree_away_from_braking():
     grams = MOVES.fuel_grams(speed)
     states = MOVES.fuel_rate(speed, movestar_acceleration(speed)).sum()
     assert grams == pytest.approx(states)
+
+
+def _middle_mode(speed: float, vsp: float) -> int:
+    """The mode of the middle second of [v - a, v, v + a], a chosen so that VSP(v, a) = ``vsp``."""
+    a = (vsp * MOVES.fixed_mass - MOVES.a * speed - MOVES.b * speed ** 2 - MOVES.c * speed ** 3) / (MOVES.mass * speed)
+    return int(MOVES.operating_modes(np.array([speed - a, speed, speed + a]))[1])
+
+
+@pytest.mark.parametrize("mph, edges, modes", [
+    # below 25 mph: VSP < 0, 0-3, 3-6, 6-9, 9-12, >= 12
+    (15.0, (0, 3, 6, 9, 12), (11, 12, 13, 14, 15, 16)),
+    # 25-50 mph: < 0, 0-3, 3-6, 6-9, 9-12, 12-18, 18-24, 24-30, >= 30
+    (35.0, (0, 3, 6, 9, 12, 18, 24, 30), (21, 22, 23, 24, 25, 27, 28, 29, 30)),
+    # 50 mph and above: < 6, 6-12, 12-18, 18-24, 24-30, >= 30
+    (55.0, (6, 12, 18, 24, 30), (33, 35, 37, 38, 39, 40)),
+])
+def test_each_vsp_edge_separates_its_two_bins(mph, edges, modes):
+    # (a VSP exactly on an edge is not reachable through floating-point speeds: 0.001 kW/t either side)
+    speed = mph / MPS_TO_MPH
+    for edge, below, above in zip(edges, modes, modes[1:]):
+        assert (_middle_mode(speed, edge - 0.001), _middle_mode(speed, edge + 0.001)) == (below, above)
+
+
+@pytest.mark.parametrize("mph, mode", [(0.99, 1), (1.01, 12), (24.99, 12), (25.01, 22), (49.99, 24), (50.01, 35)])
+def test_the_speed_edges_at_1_25_and_50_mph(mph, mode):
+    # a cruise of 3 s at mph: VSP 1.8 kW/t at 25 mph (bins 12 / 22), 6.8 at 50 mph (24 / 35)
+    speed = mph / MPS_TO_MPH
+    assert int(MOVES.operating_modes(np.full(3, speed))[1]) == mode
+
+
+def test_the_shipped_tables_are_movestars_car_and_truck():
+    # MOVESTAR.m's road-load coefficients and EmsRateCal.m's CO2 rates (g/h), typed here from its MATLAB code
+    car, truck = MovesModel.load(), MovesModel.load(31)
+    assert (car.a, car.b, car.c, car.mass, car.fixed_mass) == (0.156461, 0.002002, 0.000493, 1.4788, 1.4788)
+    assert (truck.a, truck.b, truck.c, truck.mass, truck.fixed_mass) == (0.22112, 0.002838, 0.000698, 1.86686,
+                                                                         1.86686)
+    assert sorted(car.co2_g_per_h) == sorted(truck.co2_g_per_h) == [0, 1, 11, 12, 13, 14, 15, 16, 21, 22, 23, 24,
+                                                                    25, 27, 28, 29, 30, 33, 35, 37, 38, 39, 40]
+    assert (car.co2_g_per_h[0], car.co2_g_per_h[23], car.co2_g_per_h[40]) == (3441.528367, 9442.477968, 44877.45478)
+    assert (truck.co2_g_per_h[1], truck.co2_g_per_h[23], truck.co2_g_per_h[30]) == (4053.963236, 11624.58713,
+                                                                                    57416.79174)
+    assert MovesModel.load(folder=data_dir()) == car and (data_dir() / "road_load_coefficients.csv").is_file()
+    assert MPS_TO_MPH == 2.23693629 and FUEL_PER_CO2 == pytest.approx(12 / 44 * 13.78 / 12)
+
+
+def test_the_exact_edges_of_speed_and_braking():
+    # MOVESTAR's c1 makes these floats land exactly on the edges: x mph is x / c1 m/s, exactly
+    c1 = MPS_TO_MPH
+    assert [int(MOVES.operating_modes(np.full(3, mph / c1))[1]) for mph in (1.0, 25.0, 50.0)] == [12, 22, 35]
+    # below 1 mph idles; a state braking at exactly -2 mph/s is braking, a hair less is not
+    assert int(MOVES.operating_modes(np.full(3, 0.999 / c1))[1]) == 1
+    modes = [MOVES.fuel_rate(np.array([20.0]), np.array([a])) for a in (-2.0 / c1, -1.999 / c1)]
+    assert modes[0][0] == pytest.approx(per_second(0)) and modes[1][0] != pytest.approx(per_second(0))
+    # two seconds at exactly -1 mph/s before it do not make a second braking (the rule asks below -1)
+    d = 1.0 / c1
+    exactly = MOVES.operating_modes(np.array([2 * d, 2 * d, 0.0, 0.0, 0.0]))  # a = [0, -d, -d, 0, 0]
+    steeper = MOVES.operating_modes(np.array([2.002 * d, 2.002 * d, 0.0, 0.0, 0.0]))
+    assert (int(exactly[3]), int(steeper[3])) == (1, 0)
+
+
+def test_the_shortest_traces():
+    assert MOVES.co2_grams(np.array([])) == 0.0 and MOVES.fuel_grams([]) == 0.0
+    assert MOVES.co2_grams(np.array([20.0])) == pytest.approx(9442.477968 / 3600)  # one second in mode 23
+    # half a metre in all: still a fuel per mile
+    assert MOVES.fuel_g_per_mile([[0.5]]) == pytest.approx(per_second(12) / (0.5 / METERS_PER_MILE))

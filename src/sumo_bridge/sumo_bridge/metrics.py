@@ -59,7 +59,6 @@ class MetricsCollector:
         self.merge_s: dict[str, float] = {}
         self.min_ttc = math.inf
         self.low_ttc_steps = 0
-        self.steps = 0
         self._waiting_since: dict[str, int] = {}  # vehicle standing at the zone end -> first step of the wait
         self.max_zone_end_wait_steps = 0
         self.cav_max_zone_end_wait_steps = 0  # the same, CAVs only (the strategy's liveness)
@@ -67,7 +66,6 @@ class MetricsCollector:
     def observe(self, step: int, ids: Sequence[str], origin: Sequence[int], lane: Sequence[int],
                 s: Sequence[float], speed: Sequence[float], is_cav: Sequence[bool]) -> None:
         """One step's states (any vehicle order)."""
-        self.steps += 1
         dt = self.step_length
         if step % self._per_second == 0:
             self._finish_second()
@@ -105,8 +103,7 @@ class MetricsCollector:
             totals = self._totals[CLASSES[o]]
             totals.distance.append(math.fsum(speeds) * dt)
             totals.time.append(len(speeds) * dt)
-        self._observe_ttc(np.asarray(lane, dtype=np.int64), np.asarray(s, dtype=float),
-                          np.asarray(speed, dtype=float))
+        self._observe_ttc(np.asarray(lane), np.asarray(s), np.asarray(speed))
 
     def _finish_second(self) -> None:
         """Close the second that just ended: each vehicle seen in it gets its mean speed over it."""

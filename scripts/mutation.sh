@@ -1,0 +1,9 @@
+#!/usr/bin/env bash
+# Mutation testing of named modules against their fast tests (mutmut; tests/mutation.yaml; docs/reliability.md).
+# Bootstraps first (idempotent). Usage: scripts/mutation.sh MODULE [MODULE ...] | all   [--min-score 0.85]
+set -euo pipefail
+repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+"$repo/scripts/bootstrap.sh"
+# shellcheck source=scripts/env.sh
+source "$repo/scripts/env.sh"
+exec python "$repo/scripts/mutation.py" "$@"

@@ -1,0 +1,40 @@
+# The modules scripts/mutation.sh mutates, each with its fast tests (paths inside its package, src/<package>/)
+# and the surviving mutants judged equivalent (mutmut's name of the mutant, without its module: the reason).
+# docs/reliability.md has the scores.
+modules:
+  sumo_bridge/v2v.py:
+    tests: [test/test_v2v.py]
+    equivalent:
+      x_loss_draw__mutmut_11: int.from_bytes without a byte order is big-endian since Python 3.11
+      xǁV2VChannelǁsubmit__mutmut_21: with loss 0 no draw (always >= 0) is below it, so loss >= 0 drops nothing more
+      xǁV2VChannelǁsubmit__mutmut_33: a draw exactly equal to the loss rate (<= instead of <) has probability 0
+  rampgame_cav/strategy/players.py:
+    tests: [test/test_player_memory.py, test/test_strategy_equations.py, test/test_strategy_scenarios.py]
+    equivalent:
+      xǁPlayerRegistryǁkind__mutmut_10: the legacy verdict not cached is found again from the first invitation, which never changes
+  rampgame_cav/strategy/conflict.py:
+    tests: [test/test_conflicts_and_gaps.py, test/test_strategy_equations.py, test/test_strategy_scenarios.py]
+    equivalent:
+      x_find_conflicts__mutmut_42: sorting a list of one (>= 1 instead of > 1) leaves it as it is
+  rampgame_cav/strategy/lanes.py:
+    tests: [test/test_conflicts_and_gaps.py, test/test_strategy_equations.py, test/test_strategy_scenarios.py]
+    equivalent:
+      x_leader_ahead_of__mutmut_9: a track at exactly the competitor's distance in its lane (>= instead of >) would be a second vehicle at the same place
+      x_leader_ahead_of__mutmut_13: two tracks at the same distance in one lane (<= instead of <) cannot exist
+      x_neighbours__mutmut_8: two leaders at the same distance in one lane (<= instead of <) cannot exist
+      x_neighbours__mutmut_12: two followers at the same distance in one lane (>= instead of >) cannot exist
+  sumo_bridge/metrics.py:
+    tests: [test/test_metrics_collector.py]
+    equivalent:
+      xǁMetricsCollectorǁresult__mutmut_50: with no merge the empty array's sum is 0 anyway (the guard only spares a test)
+      xǁMetricsCollectorǁresult__mutmut_60: with no merge numpy's mean of an empty array is NaN anyway (the guard spares a warning)
+      xǁMetricsCollectorǁwrite_trajectories__mutmut_16: rows of floats and ints become a float array without dtype=float too
+      xǁMetricsCollectorǁwrite_trajectories__mutmut_18: rows of floats and ints become a float array without dtype=float too
+      xǁMetricsCollectorǁwrite_trajectories__mutmut_20: numpy infers the row count for reshape(-2, 5) as for reshape(-1, 5)
+  rampgame_moves/model.py:
+    tests: [test/test_model.py]
+    equivalent:
+      xǁMovesModelǁload__mutmut_12: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
+      xǁMovesModelǁload__mutmut_14: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
+      xǁMovesModelǁload__mutmut_26: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
+      xǁMovesModelǁload__mutmut_28: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
