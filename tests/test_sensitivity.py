@@ -15,6 +15,10 @@ from rampgame_bringup.sensitivity import Factor, analyse, baseline_part, design,
 def test_a_factor_maps_a_point_to_its_parameter_value():
     assert Factor("v2v.delay_steps", 1, 5, "", integer=True).value(2.6) == 3
     assert Factor("demand.drivers.sigma", 0.5, 0.8, "", width=0.4).value(0.6) == [0.4, 0.8]
+    # plain Python numbers, whatever numpy type the design gives (the variants are written as YAML)
+    ranged = Factor("demand.drivers.sigma", 0.5, 0.8, "", width=0.4).value(np.float64(0.6))
+    assert all(type(x) is float for x in ranged) and type(Factor("x", 0, 1, "").value(np.float64(0.5))) is float
+    assert type(Factor("v2v.delay_steps", 1, 5, "", integer=True).value(np.float64(2.6))) is int
     assert Factor("demand.drivers.lc_assertive", 0.2, 1.0, "", width=0.0).value(0.5) == [0.5, 0.5]
     assert Factor("v2v.loss", 0.0, 0.2, "").value(0.1) == 0.1
 

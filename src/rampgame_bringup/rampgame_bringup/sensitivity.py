@@ -57,7 +57,7 @@ class Factor:
         if self.integer:
             return int(round(x))
         if self.width is not None:
-            return [round(x - self.width / 2, 6), round(x + self.width / 2, 6)]
+            return [round(float(x) - self.width / 2, 6), round(float(x) + self.width / 2, 6)]
         return round(float(x), 6)
 
 
