@@ -20,13 +20,13 @@ from pathlib import Path
 from rampgame_bringup.direct import DirectAgents, run_direct
 from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import StrategyConfig
-from sumo_bridge.core import BridgeCore
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.scenario import ScenarioConfig
 
 
 def capture(scenario: ScenarioConfig, work: Path) -> tuple[DirectAgents, list[tuple]]:
     """Every step's (step, CavRows, RadarRows, inbox) of a direct run."""
-    core = BridgeCore(scenario, work)
+    core = ScenarioRun(scenario, work)
     agents = DirectAgents(core)
     steps: list[tuple] = []
     host_step = agents.host.step

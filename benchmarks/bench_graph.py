@@ -15,7 +15,6 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from rampgame_bringup.cli import launch_script
 from rampgame_bringup.runner import RunConfig, run_direct_mode, run_ros_mode
 
 MODES = {"direct": ("direct", "processes"), "composed": ("ros", "composed"), "processes": ("ros", "processes")}
@@ -36,7 +35,7 @@ def main() -> None:
             bag = out.with_suffix(".bag") if args.bag and mode == "ros" else None
             config = RunConfig.cell(args.demand, args.penetration, 1, out, args.duration, mode=mode, graph=graph,
                                     fleets=args.fleets, bag=bag)
-            metrics = run_direct_mode(config) if mode == "direct" else run_ros_mode(config, launch_script())
+            metrics = run_direct_mode(config) if mode == "direct" else run_ros_mode(config)
             results[name] = (metrics["sim_time_s"], metrics["wall_time_s"], round(metrics["sim_time_s"] / 0.02))
     direct_wall = results["direct"][1]
     print(f"{'mode':>9} {'sim s':>8} {'wall s':>8} {'steps/s':>9} {'x real time':>12} {'wall / direct':>14}")

@@ -28,7 +28,7 @@ from rclpy.experimental import EventsExecutor
 from rampgame_bringup.direct import DirectAgents
 from rampgame_wire.conversions import radar_detections, set_commands, step_info, vehicle_states
 from rampgame_wire.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_RADAR, TOPIC_STEP
-from sumo_bridge.core import BridgeCore
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.scenario import ScenarioConfig
 
 KEEP_EVERY = 10
@@ -36,7 +36,7 @@ KEEP_EVERY = 10
 
 def capture(scenario: ScenarioConfig, work: Path) -> tuple[float, list[tuple]]:
     """Direct mode's seconds per step, and every KEEP_EVERY-th step's (StepData, commands) with active CAVs."""
-    core = BridgeCore(scenario, work)
+    core = ScenarioRun(scenario, work)
     agents = DirectAgents(core)
     kept, steps, start = [], 0, time.perf_counter()
     try:

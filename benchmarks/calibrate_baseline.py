@@ -2,7 +2,7 @@
 
 Only what the paper leaves open is varied: the ramp share of the demand and the legacy
 driver-type distribution (sigma, lcCooperative, lcAssertive). Each candidate runs the three
-demands (1400 / 2400 / 3400 veh/h) for ``--duration`` s of demand through BridgeCore and
+demands (1400 / 2400 / 3400 veh/h) for ``--duration`` s of demand through ScenarioRun and
 SUMO's tripinfo gives the class average speed (sum of route lengths over sum of durations,
 i.e. VMT / VHT). Prints every candidate's speeds and its RMS error against the paper.
 
@@ -19,7 +19,7 @@ import xml.etree.ElementTree as ET
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from sumo_bridge.core import BridgeCore
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.scenario import ScenarioConfig
 
 PAPER_BASELINE = {  # Table 4, baseline column: (ramp, mainline) m/s
@@ -51,7 +51,7 @@ def run_candidate(args: tuple[float, tuple[float, float], tuple[float, float], t
                        "drivers": {"sigma": list(sigma), "lc_cooperative": list(cooperative),
                                    "lc_assertive": list(assertive)}}})
         with tempfile.TemporaryDirectory() as work:
-            core = BridgeCore(scenario, Path(work))
+            core = ScenarioRun(scenario, Path(work))
             while not core.finished:
                 core.advance([])
             core.close()

@@ -3,7 +3,7 @@
 MOVESTAR takes a second-by-second speed trace. For sub-second data it offers the mean over each second
 (``sbsSpd.m``: the project's convention) or the sample at each whole second (a commented line of
 ``MOVESTAR.m``). This replays one cell in direct mode, keeps every vehicle's speed at every 0.02 s step and
-prints each class's g/mile both ways, with the same MOVESTAR model (``rampgame_moves``), beside the run's own
+prints each class's g/mile both ways, with the same MOVESTAR model (``rampgame_fuel``), beside the run's own
 metrics (which must equal the mean's).
 
 Run: ``source scripts/env.sh && python benchmarks/fuel_per_second.py [DEMAND PENETRATION SEED DURATION]``
@@ -20,8 +20,9 @@ import numpy as np
 
 from rampgame_bringup.direct import DirectAgents, run_direct
 from rampgame_bringup.runner import RunConfig
-from rampgame_moves import MovesModel
-from sumo_bridge.core import BridgeCore, StepData
+from rampgame_fuel import FuelModel
+from rampgame_wire.records import StepData
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.metrics import CLASSES, MetricsCollector
 
 
@@ -29,7 +30,7 @@ def main() -> None:
     demand, penetration, seed, duration = (float(a) for a in (sys.argv[1:] or (2400, 1.0, 1, 120)))
     config = RunConfig.cell(demand, penetration, int(seed), Path(tempfile.mkdtemp()), duration=duration,
                             mode="direct")
-    core = BridgeCore(config.scenario, config.out / "sumo")
+    core = ScenarioRun(config.scenario, config.out / "sumo")
     collector = MetricsCollector(config.scenario.bridge.step_length, core.frame.merge_zone_length)
     steps: dict[str, list[tuple[int, float]]] = {}
     origin: dict[str, int] = {}
@@ -44,7 +45,7 @@ def main() -> None:
         run_direct(core, DirectAgents(core, config.strategy_name, config.strategy), observe)
     finally:
         core.close()
-    moves, per_second = MovesModel.load(), round(1.0 / config.scenario.bridge.step_length)
+    moves, per_second = FuelModel.load(), round(1.0 / config.scenario.bridge.step_length)
     metrics = collector.result(moves)
     print(f"{demand:g} veh/h, {penetration:.0%} CAVs, seed {int(seed)}, {duration:g} s of demand: g/mile")
     print(f"{'class':>9} {'mean of each second':>20} {'sample at each second':>22} {'run metrics':>12}")

@@ -9,6 +9,7 @@ RUN apt-get update \
     && apt-get install -y --no-install-recommends \
        python3-pip python3-numpy python3-yaml python3-matplotlib python3-pytest python3-hypothesis \
        ros-jazzy-rosbag2-storage-mcap ros-jazzy-rosbag2-py ros-jazzy-visualization-msgs \
+       tmux iproute2 \
     && rm -rf /var/lib/apt/lists/*
 
 # SUMO and rosbags at the versions pinned in requirements.lock

@@ -20,10 +20,10 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
-from rampgame_bringup.bag import read_messages  # noqa: E402
+from rampgame_observers.bag import read_messages  # noqa: E402
 from rampgame_bringup.direct import DirectAgents, run_direct  # noqa: E402
 from rampgame_wire.protocol import TOPIC_MARKERS  # noqa: E402
-from sumo_bridge.core import BridgeCore, StepData  # noqa: E402
+from sumo_bridge.scenario_run import ScenarioRun, StepData  # noqa: E402
 from sumo_bridge.scenario import ScenarioConfig  # noqa: E402
 
 OUT = Path(__file__).resolve().parent / "img"
@@ -62,7 +62,7 @@ def main() -> int:
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=40.0, penetration=0.7,
                                         seed=2).replace("bridge", gui=True, end_time=36.0)
     with tempfile.TemporaryDirectory() as work:
-        core = BridgeCore(scenario, Path(work))
+        core = ScenarioRun(scenario, Path(work))
 
         def observe(data: StepData) -> None:
             if data.step in SHOTS:

@@ -40,5 +40,15 @@ def tmp_out(tmp_path: Path) -> Path:
     return out
 
 
+def pytest_terminal_summary(terminalreporter) -> None:
+    """Name every skipped test and why, so that a skip is never silent (a missing tmux, CAP_NET_ADMIN, ...)."""
+    skipped = terminalreporter.stats.get("skipped", [])
+    if skipped:
+        terminalreporter.section(f"{len(skipped)} skipped tests")
+        for report in skipped:
+            reason = report.longrepr[2] if isinstance(report.longrepr, tuple) else str(report.longrepr)
+            terminalreporter.line(f"{report.nodeid}: {reason}")
+
+
 def pytest_report_header(config) -> str:
     return f"rampgame repo: {REPO}; RMW: {os.environ.get('RMW_IMPLEMENTATION', 'default')}"

@@ -31,10 +31,8 @@ modules:
       xǁMetricsCollectorǁwrite_trajectories__mutmut_16: rows of floats and ints become a float array without dtype=float too
       xǁMetricsCollectorǁwrite_trajectories__mutmut_18: rows of floats and ints become a float array without dtype=float too
       xǁMetricsCollectorǁwrite_trajectories__mutmut_20: numpy infers the row count for reshape(-2, 5) as for reshape(-1, 5)
-  rampgame_moves/model.py:
-    tests: [test/test_model.py]
+  rampgame_fuel/movestar.py:
+    tests: [test/test_movestar.py]
     equivalent:
-      xǁMovesModelǁload__mutmut_12: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
-      xǁMovesModelǁload__mutmut_14: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
-      xǁMovesModelǁload__mutmut_26: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
-      xǁMovesModelǁload__mutmut_28: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
+      xǁFuelModelǁload__mutmut_11: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
+      xǁFuelModelǁload__mutmut_22: the shipped CSV files have no quoted line breaks, so newline="" changes nothing

@@ -8,9 +8,9 @@ import pytest
 from rampgame_bringup.direct import DirectAgents, run_direct
 from rampgame_cav.strategy import GameTheoryStrategy, Geometry, Origin, StrategyConfig
 from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, PerVehicleBatch, RadarRows
-from sumo_bridge.core import BridgeCore
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.metrics import MetricsCollector
-from rampgame_moves import MovesModel
+from rampgame_fuel import FuelModel
 from sumo_bridge.scenario import ScenarioConfig
 
 CFG = StrategyConfig()  # k = 0.5, gamma = 2.5, t_g = 1 s, min gap 5 m, speed gain 0.5, v_d = 20, coast 25 steps
@@ -68,7 +68,7 @@ def test_a_congested_run_decides_the_same_batched_and_per_cav(penetration, tmp_p
                                         seed=2)
     runs = {}
     for batched in (True, False):
-        core = BridgeCore(scenario, tmp_path / str(batched))
+        core = ScenarioRun(scenario, tmp_path / str(batched))
         agents = DirectAgents(core, batched=batched)
         commands = []
         step = agents.step
@@ -83,7 +83,7 @@ def test_a_congested_run_decides_the_same_batched_and_per_cav(penetration, tmp_p
         collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
         run_direct(core, agents, collector.observe_data)
         core.close()
-        runs[batched] = (commands, collector.result(MovesModel.load()), vars(core.counters))
+        runs[batched] = (commands, collector.result(FuelModel.load()), vars(core.counters))
     (batched_commands, batched_metrics, batched_counters), (per_cav, metrics, counters) = runs[True], runs[False]
     assert sum(len(c[1]) for c in per_cav) > 20000  # CAV-steps compared
     assert sum(1 for c in per_cav for x in c[1] if x[3] != 0) > 100  # some of them in games

@@ -135,7 +135,7 @@ def test_silent_cavs_become_orphans_and_return_when_their_host_answers(graph):
     active_at_90 = next(len(s.active_cavs) for s in client.steps if s.step == 90)
     assert status_at(90).orphaned_cavs == active_at_90
     assert spin_until(executor, lambda: received(200), timeout_sec=60)
-    assert not bridge.orphans
+    assert not bridge.session.orphans
     assert status_at(200).orphaned_cavs == 0
     states = client.cav_states[200]
     entered_late = set(client.steps[-1].entered)

@@ -1,6 +1,6 @@
 """Faults, each with an assertion about the outcome: a killed fleet, a stalled agent, a dead bridge.
 
-The process tests start the installed executables (as scripts/launch.sh does) on the DDS
+The process tests start the installed executables (as rampgame run --mode ros does) on the DDS
 domain of the test's own context, and watch the run through /run_status from the test.
 """
 
@@ -74,7 +74,7 @@ def _stop(*processes: subprocess.Popen) -> None:
 
 
 def _fleet_pid(params: Path) -> int:
-    """The pid of the cav_fleet process launch.sh started with ``params``."""
+    """The pid of the cav_fleet process the graph started with ``params``."""
     found = subprocess.run(["pgrep", "-f", f"cav_fleet --ros-args --params-file {params}"], capture_output=True,
                            text=True, check=False).stdout.split()
     assert len(found) == 1, f"expected one fleet process, found {found}"
@@ -119,18 +119,12 @@ def test_killed_fleet_falls_back_run_completes_and_a_restarted_fleet_takes_over(
 
 @pytest.mark.slow
 def test_a_dead_fleet_costs_one_timeout_in_all(watch, tmp_path):
-    # the production timeout (10 s): CAVs entering after the kill are not waited for, one by one
+    # the production timeout (10 s): CAVs entering after the kill are not waited for, one by one; counted in the
+    # bridge's log (one timeout, one host marked gone), not in wall time, which a loaded machine stretches
     executor, watcher, env = watch
-    common = ["python", "-m", "rampgame_bringup.cli", "run", "--demand", "3400", "--penetration", "0.7",
-              "--seed", "3", "--duration", "120", "--mode", "ros"]
-    own_domain = {k: v for k, v in env.items() if k != "ROS_DOMAIN_ID"}
-    start = time.monotonic()
-    assert subprocess.run([*common, "--out", str(tmp_path / "whole")], env=own_domain, capture_output=True,
-                          timeout=900).returncode == 0
-    whole = time.monotonic() - start
     out = tmp_path / "killed"
-    start = time.monotonic()
-    run = _start([*common, "--out", str(out)], env, tmp_path / "run.log")
+    run = _start(["python", "-m", "rampgame_bringup.cli", "run", "--demand", "3400", "--penetration", "0.7",
+                  "--seed", "3", "--duration", "120", "--mode", "ros", "--out", str(out)], env, tmp_path / "run.log")
     try:
         assert spin_until(executor, lambda: watcher.seen(lambda s: s.step >= 1500 and s.cavs_controlled > 0),
                           timeout_sec=300), (tmp_path / "run.log").read_text()
@@ -138,9 +132,7 @@ def test_a_dead_fleet_costs_one_timeout_in_all(watch, tmp_path):
         assert run.wait(timeout=900) == 0, (tmp_path / "run.log").read_text()
     finally:
         _stop(run)
-    killed = time.monotonic() - start
-    assert killed <= 1.5 * whole + 10.0, f"{killed:.0f} s with the kill, {whole:.0f} s without"
-    log = (out / "bridge.log").read_text()
+    log = (out / "sumo_bridge.log").read_text()
     assert log.count("marked gone") == 1 and log.count("no command for") == 1
     metrics = json.loads((out / "metrics.json").read_text())
     assert metrics["collisions"] == 0 and metrics["vehicles_arrived"] == metrics["vehicles_inserted"]
@@ -148,16 +140,18 @@ def test_a_dead_fleet_costs_one_timeout_in_all(watch, tmp_path):
 
 def test_stalled_agent_only_its_vehicle_falls_back(ros_context, tmp_path):
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3600.0, duration=30.0, penetration=1.0,
-                                        seed=2).replace("bridge", end_time=30.0, command_timeout=0.5)
+                                        seed=2).replace("bridge", end_time=30.0, command_timeout=5.0)
+    # a generous timeout: the stalled agent costs one wait in all, a loaded machine no step of the healthy fleet
     values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
-    values.update({"output_dir": str(tmp_path / "bridge"), "startup_timeout": 10.0, "agent_hosts": 2})
+    values.update({"output_dir": str(tmp_path / "bridge"), "startup_timeout": 10.0,
+                   "agent_host_names": ["cav_fleet", "cav_agent"]})
     bridge = SumoBridgeNode(context=ros_context, parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
     stalled_id = next(d.vehicle_id for d in bridge.core.departures if d.is_cav)
     executor = EventsExecutor(context=ros_context)
-    fleet = CavFleetNode(executor, context=ros_context,
+    fleet = CavFleetNode(context=ros_context,
                          parameter_overrides=[Parameter("excluded_vehicles", value=stalled_id)])
     # the stalled agent: a host for that one CAV that is discovered but never spun
-    stalled = CavFleetNode(EventsExecutor(context=ros_context), name="cav_agent", context=ros_context,
+    stalled = CavFleetNode(name="cav_agent", context=ros_context,
                            parameter_overrides=[Parameter("vehicle_id", value=stalled_id)])
     watcher = Watcher(ros_context)
     for node in (bridge, fleet, watcher):

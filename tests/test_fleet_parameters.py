@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import pytest
-from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 
 from rampgame_cav.fleet_node import CavFleetNode
@@ -11,8 +10,7 @@ from rampgame_cav.strategy import StrategyConfig
 
 
 def _fleet(context, **values) -> CavFleetNode:
-    executor = EventsExecutor(context=context)
-    return CavFleetNode(executor, context=context,
+    return CavFleetNode(context=context,
                         parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
 
 

@@ -1,6 +1,6 @@
 """Hypothesis fuzzing of the two input handlers that take other processes' messages:
-the bridge's command handler (CavCommands -> BridgeCore.advance) and the fleet's V2V handler
-(GameInvitations/GameResponses -> StepBuffer). Whatever arrives, nothing raises, every bad
+the bridge's command handler (CavCommands -> ScenarioRun.advance) and the fleet's V2V handler
+(GameInvitations/GameResponses -> V2VMailbox). Whatever arrives, nothing raises, every bad
 entry is rejected and counted, and what is applied stays within -5...3 m/s^2."""
 
 from __future__ import annotations
@@ -13,11 +13,12 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 from rampgame_msgs.msg import CavCommands, GameInvitations, GameResponses
 
-from rampgame_cav.fleet_node import StepBuffer
+from rampgame_cav.lockstep import V2VMailbox
+from rampgame_wire.conversions import v2v_messages
 from rampgame_cav.strategy import V2VKind
 from rampgame_wire.conversions import commands_from
 from rampgame_wire.records import Command
-from sumo_bridge.core import BridgeCore
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.scenario import ScenarioConfig
 
 FUZZ = settings(max_examples=150, deadline=None, suppress_health_check=[HealthCheck.function_scoped_fixture])
@@ -47,7 +48,7 @@ def test_any_command_batch_parses_to_its_complete_entries(ids, accelerations, la
 def core(tmp_path_factory):
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3600.0, duration=600.0, penetration=0.7,
                                         seed=2)
-    core = BridgeCore(scenario, tmp_path_factory.mktemp("fuzz"))
+    core = ScenarioRun(scenario, tmp_path_factory.mktemp("fuzz"))
     while len(core.current.active_cavs) < 3:
         core.advance([Command(core.current.step, v, 0.0, None) for v in core.current.active_cavs])
     yield core
@@ -68,7 +69,7 @@ def test_any_commands_are_applied_within_limits_or_rejected_and_counted(core, en
     pool = [*data.active_cavs, *legacy[:2], "nobody"]
     commands = [Command(data.step + offset, pool[which % len(pool)], a, lane)
                 for which, offset, a, lane in entries]
-    # the oracle, written out independently of BridgeCore.check
+    # the oracle, written out independently of ScenarioRun.check
     valid: dict[str, Command] = {}
     bad = 0
     for c in commands:
@@ -110,16 +111,24 @@ def test_any_v2v_batch_is_stored_or_dropped_and_counted(kind, step, rows, cut):
         setattr(msg, name, [row[j] for row in rows][:cut[j]])
     lengths = [len(getattr(msg, name)) for name in columns]
     complete = rows[:min(lengths)]
-    buffer = StepBuffer()
-    buffer.add_v2v(msg, kind, lambda recipient: True)
+    mailbox = V2VMailbox()
+    messages, ragged = v2v_messages(msg, kind)
+    mailbox.malformed += ragged
+    for key, message in messages:
+        mailbox.put(key, message) if message is not None else mailbox.drop(key)
 
     def broken(row) -> bool:
         _, _, s, speed, acceleration, length, origin, _, lead, follow = row
         costs_ok = all(math.isnan(c) or (math.isfinite(c) and c >= 0) for c in (lead, follow))
         return not (all(math.isfinite(v) for v in (s, speed, acceleration, length)) and origin in (0, 1) and costs_ok)
 
-    assert buffer.malformed == max(lengths) - len(complete) + sum(broken(r) for r in complete)
-    for row in complete:
-        key = (row[1], row[0], int(kind), step)
-        assert key in buffer.v2v or key in buffer.dropped
-    assert all(math.isfinite(m.s) and math.isfinite(m.speed) for m in buffer.v2v.values())
+    assert mailbox.malformed == max(lengths) - len(complete) + sum(broken(r) for r in complete)
+    # every complete entry is delivered or lost: collecting it is never waited for
+    inbox = mailbox.collect([(row[1], row[0], int(kind), step) for row in complete])
+    assert inbox is not None
+    delivered = [m for messages in inbox.values() for m in messages]
+    for row in complete:  # each one delivered, or lost as malformed (itself or an entry of the same key)
+        pair = (row[1], row[0])
+        assert any((m.recipient, m.sender) == pair for m in delivered) or \
+            any(broken(r) for r in complete if (r[1], r[0]) == pair)
+    assert all(math.isfinite(m.s) and math.isfinite(m.speed) for m in delivered)

@@ -17,11 +17,11 @@ from rclpy.parameter import Parameter
 from conftest import REPO
 from rampgame_bringup.direct import DirectAgents, run_direct
 from sumo_bridge.metrics import MetricsCollector
-from rampgame_moves import MovesModel
+from rampgame_fuel import FuelModel
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
-from sumo_bridge.core import BridgeCore
+from sumo_bridge.scenario_run import ScenarioRun
 from rampgame_wire.protocol import STEP_QOS, TOPIC_DECISIONS
 from sumo_bridge.scenario import ScenarioConfig
 
@@ -52,7 +52,7 @@ class Watcher(Node):
 def _in_process(ros_context, scenario: ScenarioConfig, out):
     executor = EventsExecutor(context=ros_context)
     bridge = SumoBridgeNode(context=ros_context, parameter_overrides=_params(scenario, out))
-    fleet = CavFleetNode(executor, context=ros_context)
+    fleet = CavFleetNode(context=ros_context)
     watcher = Watcher(ros_context)
     for node in (bridge, fleet, watcher):
         executor.add_node(node)
@@ -66,8 +66,8 @@ def _in_process(ros_context, scenario: ScenarioConfig, out):
     return bridge, watcher
 
 
-def _direct(scenario: ScenarioConfig, out) -> tuple[BridgeCore, MetricsCollector]:
-    core = BridgeCore(scenario, out)
+def _direct(scenario: ScenarioConfig, out) -> tuple[ScenarioRun, MetricsCollector]:
+    core = ScenarioRun(scenario, out)
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
     run_direct(core, DirectAgents(core), collector.observe_data)
     core.close()
@@ -88,7 +88,7 @@ def test_full_cav_closed_loop_in_one_process(ros_context, tmp_path):
     # both CAVs of a cooperative pair, at one step, hold complementary roles
     pairs = [roles for roles in watcher.roles_per_pair_step.values() if len(roles) == 2]
     assert pairs and all(sorted(r) == [1, 2] for r in pairs)
-    merge = bridge.metrics.result(MovesModel.load())["merge"]
+    merge = bridge.metrics.result(FuelModel.load())["merge"]
     assert merge["merged"] > 0 and merge["merged"] == merge["within_zone"]
 
 
@@ -103,7 +103,7 @@ def test_direct_mode_equals_the_dds_graph(ros_context, tmp_path):
     scenario = SIXTY_SECONDS.replace("demand", penetration=0.7, flow_veh_per_h=3400.0)
     bridge, watcher = _in_process(ros_context, scenario, tmp_path / "dds")
     core, collector = _direct(scenario, tmp_path / "direct")
-    moves = MovesModel.load()
+    moves = FuelModel.load()
     assert bridge.metrics.result(moves) == collector.result(moves)
     assert vars(bridge.core.counters) == vars(core.counters)
     assert _trips(tmp_path / "dds" / "tripinfo.xml") == _trips(tmp_path / "direct" / "tripinfo.xml")

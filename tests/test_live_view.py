@@ -12,14 +12,14 @@ from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 from visualization_msgs.msg import Marker
 
-from rampgame_bringup.bag import read_messages
+from rampgame_observers.bag import read_messages
 from rampgame_bringup.cli import main
-from rampgame_bringup.dashboard import Dashboard
-from rampgame_bringup.driving import Pedals, split_keys
-from rampgame_bringup.markers import FALLBACK_RGBA, HUMAN_RGBA, ROLE_RGBA, VehicleView, game_markers
-from rampgame_bringup.markers_node import GameMarkersNode
+from rampgame_observers.dashboard import Dashboard
+from rampgame_observers.keyboard import Pedals, split_keys
+from rampgame_observers.markers import FALLBACK_RGBA, HUMAN_RGBA, ROLE_RGBA, VehicleView, game_markers
+from rampgame_observers.markers_node import GameMarkersNode
 from rampgame_bringup.merge_plots import merges, read_tracks
-from rampgame_bringup.recorder_node import RecorderNode
+from rampgame_observers.recorder_node import RecorderNode
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
@@ -71,12 +71,12 @@ def recorded_run(tmp_path_factory):
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=40.0, penetration=0.7,
                                         seed=2).replace("bridge", end_time=40.0)
     values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
-    values.update({"output_dir": str(tmp / "bridge"), "startup_timeout": 10.0, "observers": 1})
+    values.update({"output_dir": str(tmp / "bridge"), "startup_timeout": 10.0, "observer_names": ["run_recorder"]})
     executor = EventsExecutor(context=context)
     recorder = RecorderNode(context=context, parameter_overrides=[
         Parameter("bag", value=str(tmp / "bag"))])
     markers = GameMarkersNode(context=context, parameter_overrides=[Parameter("period_steps", value=10)])
-    fleet = CavFleetNode(executor, context=context)
+    fleet = CavFleetNode(context=context)
     bridge = SumoBridgeNode(context=context, parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
     nodes = (recorder, markers, fleet, bridge)
     for node in nodes:

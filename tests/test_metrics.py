@@ -9,12 +9,12 @@ import pytest
 
 from rampgame_bringup.report import mean_ci
 from rampgame_bringup.runner import RunConfig, run_direct_mode
-from rampgame_moves import MovesModel
-from sumo_bridge.core import BridgeCore
+from rampgame_fuel import FuelModel
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.metrics import TRAJECTORIES_FILE, MetricsCollector, tripinfo_summary
 from sumo_bridge.scenario import ScenarioConfig
 
-MOVES = MovesModel.load()
+MOVES = FuelModel.load()
 
 # MOVESTAR's passenger-car CO2 rates (g/h) by operating mode, as typed in its EmsRateCal.m (MATLAB v1.1),
 # and its conversions (MOVESTAR.m, OMCal.m): the reference computation below shares no code or file with ours.
@@ -49,7 +49,7 @@ def movestar_fuel(speed: list[float]) -> float:
 
 def test_collector_and_tripinfo_agree_within_one_percent(tmp_path):
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=120.0, penetration=0.0, seed=6)
-    core = BridgeCore(scenario, tmp_path)
+    core = ScenarioRun(scenario, tmp_path)
     collector = MetricsCollector(0.02, core.frame.merge_zone_length)
     while not core.finished:
         d = core.current

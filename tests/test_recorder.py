@@ -11,8 +11,8 @@ from rclpy.parameter import Parameter
 from rclpy.serialization import serialize_message
 
 from rampgame_bringup.analysis import metrics_from_bag
-from rampgame_bringup.bag import BagWriter, read_messages
-from rampgame_bringup.recorder_node import PER_STEP, RECORDED, RecorderNode
+from rampgame_observers.bag import BagWriter, read_messages
+from rampgame_observers.recorder_node import PER_STEP, RECORDED, RecorderNode
 from rampgame_wire import protocol as p
 from ros_helpers import spin_until
 

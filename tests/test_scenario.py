@@ -9,7 +9,7 @@ import xml.etree.ElementTree as ET
 
 import pytest
 
-from sumo_bridge.core import BridgeCore
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.demand import DemandSpec, departures
 from sumo_bridge.network import NetworkGeometry, build_network
 from sumo_bridge.scenario import ScenarioConfig
@@ -33,8 +33,8 @@ def test_poisson_demand_split_and_penetration_are_seeded():
     assert {d.vehicle_id for d in deps if d.is_cav} <= {d.vehicle_id for d in more if d.is_cav}
 
 
-def _run(scenario: ScenarioConfig, work) -> BridgeCore:
-    core = BridgeCore(scenario, work)
+def _run(scenario: ScenarioConfig, work) -> ScenarioRun:
+    core = ScenarioRun(scenario, work)
     while not core.finished:
         core.advance([])
     core.close()
@@ -102,16 +102,16 @@ def test_an_existing_net_file_with_its_own_edge_names(tmp_path):
 def test_missing_net_file_and_unknown_edges_are_clear_errors(tmp_path):
     missing = ScenarioConfig.from_mapping({"network": {"net_file": str(tmp_path / "nope.net.xml")}})
     with pytest.raises(ValueError, match="does not exist"):
-        BridgeCore(missing, tmp_path)
+        ScenarioRun(missing, tmp_path)
     net = build_network(NetworkGeometry(), tmp_path / "n")
     wrong = ScenarioConfig.from_mapping({"network": {"net_file": str(net), "ramp_edges": ["x", "merge_zone"],
                                                      "mainline_edges": ["mainline_in", "merge_zone"]}})
     with pytest.raises(ValueError, match="no edge 'x'"):
-        BridgeCore(wrong, tmp_path)
+        ScenarioRun(wrong, tmp_path)
     malformed = tmp_path / "bad.net.xml"
     malformed.write_text("<net><edge id=")
     with pytest.raises(ValueError, match="cannot read network"):
-        BridgeCore(ScenarioConfig.from_mapping({"network": {"net_file": str(malformed)}}), tmp_path)
+        ScenarioRun(ScenarioConfig.from_mapping({"network": {"net_file": str(malformed)}}), tmp_path)
     shutil.rmtree(tmp_path / "n")
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from rampgame_bringup.direct import DirectAgents, run_direct
 from rampgame_wire.enums import Origin
-from sumo_bridge.core import BridgeCore, RunCounters
+from sumo_bridge.scenario_run import ScenarioRun, RunCounters
 from sumo_bridge.demand import CAV_TYPE, Departure, DemandSpec, VehicleParameters, routes_xml
 from sumo_bridge.network import NetworkGeometry, build_network
 from sumo_bridge.scenario import NetworkSource, ScenarioConfig
@@ -15,7 +15,7 @@ CONGESTED = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=1
 
 
 def _counters(scenario: ScenarioConfig, out) -> RunCounters:
-    core = BridgeCore(scenario, out)
+    core = ScenarioRun(scenario, out)
     try:
         run_direct(core, DirectAgents(core))
     finally:

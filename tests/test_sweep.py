@@ -63,7 +63,7 @@ def test_bad_input_is_exit_code_2_and_writes_nothing(tmp_path):
 
 def test_safety_table_gains_against_the_grid_baseline(tmp_path):
     from rampgame_bringup.safety import safety_report
-    from rampgame_bringup.sweep import CSV_COLUMNS, write_csv
+    from rampgame_bringup.results import CSV_COLUMNS, write_csv
 
     def row(p, ramp, mainline, **extra):
         values = {c: 0 for c in CSV_COLUMNS}

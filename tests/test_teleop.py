@@ -12,8 +12,8 @@ from rampgame_msgs.msg import VehicleStates
 from rclpy.experimental import EventsExecutor
 from rclpy.parameter import Parameter
 
-from rampgame_bringup.bag import read_messages
-from rampgame_bringup.recorder_node import RecorderNode
+from rampgame_observers.bag import read_messages
+from rampgame_observers.recorder_node import RecorderNode
 from rampgame_cav.fleet_node import CavFleetNode
 from rampgame_wire.enums import Origin
 from ros_helpers import installed_executable, spin_until
@@ -36,11 +36,11 @@ def test_keys_drive_the_human_vehicle_in_the_recorded_states(ros_context, tmp_pa
                  if d.origin == Origin.MAINLINE and not d.is_cav and d.time > 1.0 and d.depart_lane == 0)
     scenario = scenario.replace("bridge", realtime=True, end_time=human.time + 14.0, human_vehicle=human.vehicle_id)
     values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
-    values.update({"output_dir": str(tmp_path / "bridge"), "startup_timeout": 10.0, "observers": 1})
+    values.update({"output_dir": str(tmp_path / "bridge"), "startup_timeout": 10.0, "observer_names": ["run_recorder"]})
     executor = EventsExecutor(context=ros_context)
     recorder = RecorderNode(context=ros_context, parameter_overrides=[
         Parameter("bag", value=str(tmp_path / "bag"))])
-    fleet = CavFleetNode(executor, context=ros_context)
+    fleet = CavFleetNode(context=ros_context)
     bridge = SumoBridgeNode(context=ros_context, parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
     speeds: dict[int, tuple[float, int]] = {}
 
@@ -54,7 +54,7 @@ def test_keys_drive_the_human_vehicle_in_the_recorded_states(ros_context, tmp_pa
     for node in nodes:
         executor.add_node(node)
     session = f"teleop_{uuid.uuid4().hex[:8]}"
-    teleop = (f"ROS_DOMAIN_ID={ros_context.get_domain_id()} {installed_executable('rampgame_bringup', 'teleop')} "
+    teleop = (f"ROS_DOMAIN_ID={ros_context.get_domain_id()} {installed_executable('rampgame_observers', 'teleop')} "
               f"--ros-args -p vehicle_id:={human.vehicle_id}; echo teleop-exit-$?; sleep 30")
     assert _tmux("new-session", "-d", "-s", session, "-x", "160", "-y", "10", teleop).returncode == 0
     try:
@@ -92,11 +92,11 @@ def test_keys_drive_the_human_vehicle_in_the_recorded_states(ros_context, tmp_pa
 
 
 def test_a_lane_change_survives_a_newer_input_within_one_step(tmp_path):
-    from sumo_bridge.core import BridgeCore, DriverInput
+    from sumo_bridge.scenario_run import ScenarioRun, DriverInput
 
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=1400.0, duration=30.0, penetration=0.0, seed=4)
     human = next(d for d in departures(scenario.demand, 2) if d.origin == Origin.MAINLINE and d.depart_lane == 0)
-    core = BridgeCore(scenario.replace("bridge", human_vehicle=human.vehicle_id), tmp_path)
+    core = ScenarioRun(scenario.replace("bridge", human_vehicle=human.vehicle_id), tmp_path)
     try:
         while human.vehicle_id not in core.current.ids:
             core.advance([])

@@ -9,9 +9,9 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
-from rampgame_bringup import markers
+from rampgame_observers import markers
 from rampgame_wire import enums
-from sumo_bridge import core
+from sumo_bridge import scenario_run as core
 
 SRC = Path(__file__).resolve().parents[1] / "src"
 

@@ -69,16 +69,16 @@ def test_workspace_imports_in_a_clean_interpreter():
 
 def test_env_sourced_by_a_relative_path_works_from_any_folder(tmp_path):
     # source by a relative path, then leave the checkout: rampgame (on PATH) and rampgame_exec still work,
-    # and the installed rampgame finds its checkout without RAMPGAME_REPO
+    # and the graph finds the installed executables of the workspace (its ament prefixes), not the checkout
     elsewhere = tmp_path / "elsewhere"
     elsewhere.mkdir()
     script = (f"cd {REPO.parent} && source ./{REPO.name}/scripts/env.sh && cd {elsewhere} && "
               "rampgame --help >/dev/null && rampgame_exec rampgame_bringup rampgame smoke --help >/dev/null && "
               "echo shell-still-open && env -u RAMPGAME_REPO python -c "
-              "'from rampgame_bringup.cli import launch_script; print(launch_script())'")
+              "'from rampgame_bringup.graph import executable; print(*executable(\"sumo_bridge\", \"sumo_bridge\"))'")
     result = subprocess.run(["bash", "-c", script], capture_output=True, text=True, timeout=120,
                             env={k: v for k, v in os.environ.items() if k != "RAMPGAME_REPO"})
     assert result.returncode == 0, result.stderr
     lines = result.stdout.split()
     assert lines[0] == "shell-still-open"  # rampgame_exec runs as a child: the calling shell goes on
-    assert lines[1] == str(REPO / "scripts" / "launch.sh")
+    assert lines[1] == str(REPO / "ros_ws" / "install" / "sumo_bridge" / "lib" / "sumo_bridge" / "sumo_bridge")

@@ -7,8 +7,8 @@ import pytest
 from rampgame_bringup.direct import DirectAgents, run_direct
 from rampgame_bringup.runner import RunConfig
 from rampgame_cav.strategy import StrategyConfig
-from rampgame_moves import MovesModel
-from sumo_bridge.core import BridgeCore
+from rampgame_fuel import FuelModel
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.metrics import MetricsCollector
 
 
@@ -17,7 +17,7 @@ def _longest_cav_wait(tmp_path, liveness: bool) -> float:
     # at t = 131 s beside main.67, a human it yields to, while a slow stream of ramp humans that merged upstream of
     # it passes at 3-7 m/s, 14-17 m front to front (docs/algorithm.md #21)
     scenario = RunConfig.cell(3400.0, 0.3, 8, tmp_path).scenario.replace("bridge", end_time=175.0)
-    core = BridgeCore(scenario, tmp_path / ("on" if liveness else "off"))
+    core = ScenarioRun(scenario, tmp_path / ("on" if liveness else "off"))
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
     try:
         run_direct(core, DirectAgents(core, "game_theory", StrategyConfig(zone_end_liveness=liveness)),
@@ -25,7 +25,7 @@ def _longest_cav_wait(tmp_path, liveness: bool) -> float:
     finally:
         core.close()
     assert core.counters.collisions == 0 and core.counters.uncommanded_lane_changes == 0
-    return collector.result(MovesModel.load())["safety"]["cav_max_zone_end_wait_s"]
+    return collector.result(FuelModel.load())["safety"]["cav_max_zone_end_wait_s"]
 
 
 @pytest.mark.slow

@@ -3,15 +3,16 @@
 <package format="3">
   <name>rampgame_bringup</name>
   <version>0.1.0</version>
-  <description>Experiment runner, launch scripts, scenario configs, metrics and report of rampgame.</description>
+  <description>The experiment harness of rampgame: the rampgame command line, one run in direct mode or as the ROS graph (specified once), sweeps, reports, the sensitivity study.</description>
   <maintainer email="dev@rampgame.invalid">rampgame developers</maintainer>
   <license>Apache-2.0</license>
 
   <exec_depend>rampgame_cav</exec_depend>
   <exec_depend>sumo_bridge</exec_depend>
+  <exec_depend>rampgame_observers</exec_depend>
   <exec_depend>rampgame_msgs</exec_depend>
   <exec_depend>rampgame_wire</exec_depend>
-  <exec_depend>rampgame_moves</exec_depend>
+  <exec_depend>rampgame_fuel</exec_depend>
   <exec_depend>rclpy</exec_depend>
   <exec_depend>visualization_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>

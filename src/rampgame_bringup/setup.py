@@ -13,21 +13,18 @@ setup(
         ("share/" + package_name, ["package.xml"]),
         ("share/" + package_name + "/config", glob("config/*.yaml")),
         ("share/" + package_name + "/config/stress", glob("config/stress/*.yaml")),
+        ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
     maintainer="rampgame developers",
     maintainer_email="dev@rampgame.invalid",
-    description="Experiment runner, launch scripts, scenario configs, metrics and report of rampgame.",
+    description="The experiment harness of rampgame: the rampgame command, runs, sweeps, the graph, reports, studies.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
             "rampgame = rampgame_bringup.cli:main",
-            "run_recorder = rampgame_bringup.recorder_node:main",
             "composed_graph = rampgame_bringup.composed:main",
-            "teleop = rampgame_bringup.teleop_node:main",
-            "game_markers = rampgame_bringup.markers_node:main",
-            "run_dashboard = rampgame_bringup.dashboard:main",
         ],
     },
 )

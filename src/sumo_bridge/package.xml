@@ -10,7 +10,7 @@
   <exec_depend>rclpy</exec_depend>
   <exec_depend>rampgame_msgs</exec_depend>
   <exec_depend>rampgame_wire</exec_depend>
-  <exec_depend>rampgame_moves</exec_depend>
+  <exec_depend>rampgame_fuel</exec_depend>
   <exec_depend>rosgraph_msgs</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>

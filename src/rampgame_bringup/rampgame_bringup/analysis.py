@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from rampgame_bringup.bag import read_messages
+from rampgame_observers.bag import read_messages
 from rampgame_wire.conversions import StatePairs
 from rampgame_wire.protocol import TOPIC_CAV_STATES, TOPIC_LEGACY_STATES, TOPIC_SCENARIO
 from sumo_bridge.metrics import MetricsCollector
-from rampgame_moves import MovesModel
+from rampgame_fuel import FuelModel
 
 
 def metrics_from_bag(bag: Path) -> dict:
@@ -29,4 +29,4 @@ def metrics_from_bag(bag: Path) -> dict:
             collector.observe(msg.step, [*legacy.id, *cavs.id], [*legacy.origin, *cavs.origin],
                               [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed],
                               [False] * len(legacy.id) + [True] * len(cavs.id))
-    return collector.result(MovesModel.load())
+    return collector.result(FuelModel.load())

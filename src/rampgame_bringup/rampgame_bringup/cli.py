@@ -8,44 +8,18 @@ from __future__ import annotations
 
 import argparse
 import os
-import signal
 import sys
-from collections.abc import Callable
 from pathlib import Path
-from typing import TypeVar
 
-from rampgame_bringup.runner import GRAPHS, MODES, RunConfig, run_direct_mode, run_ros_mode
+from rampgame_bringup.runner import GRAPHS, MODES, RunConfig, execute_run, guarded
 from rampgame_cav.strategy import StrategyConfig
 from rampgame_cav.strategy.registry import resolve_preset
 from sumo_bridge.scenario import ScenarioConfig
 
-T = TypeVar("T")
-
-
-def launch_script() -> Path:
-    """scripts/launch.sh of the checkout: RAMPGAME_REPO (scripts/env.sh, the Docker image) if set, else the
-    checkout this module lives in (the workspace is built with --symlink-install)."""
-    candidates = [Path(os.environ["RAMPGAME_REPO"])] if os.environ.get("RAMPGAME_REPO") else []
-    candidates.append(Path(__file__).resolve().parents[3])
-    for repo in candidates:
-        if (repo / "scripts" / "launch.sh").is_file():
-            return repo / "scripts" / "launch.sh"
-    raise ValueError(f"no rampgame checkout found (tried {', '.join(map(str, candidates))}): set RAMPGAME_REPO "
-                     f"or source scripts/env.sh")
-
-
-def executable(package: str, name: str) -> list[str]:
-    """The command of an installed executable: ``ros2 run`` where the CLI exists, else the installed file."""
-    import shutil
-
-    if shutil.which("ros2"):
-        return ["ros2", "run", package, name]
-    return [str(launch_script().parents[1] / "ros_ws" / "install" / package / "lib" / package / name)]
-
 
 def _add_run_arguments(parser: argparse.ArgumentParser, mode: str = "ros") -> None:
     parser.add_argument("--mode", choices=MODES, default=mode, help="ros: the DDS graph (see --graph); "
-                        f"direct: bridge core and agents in this process (default {mode})")
+                        f"direct: the scenario run (SUMO, radar, V2V) and the agents in this process (default {mode})")
     parser.add_argument("--duration", type=float, default=1800.0, help="demand window, s (default 1800)")
     parser.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
     parser.add_argument("--strategy", default="game_theory", help="strategy: game_theory, fifo, the preset "
@@ -78,34 +52,6 @@ def _run(args: argparse.Namespace) -> int:
     config = _config_from(args, args.demand, args.penetration, args.seed, args.out)
     config.validate()  # before anything is written
     return execute_run(config)
-
-
-def execute_run(config: RunConfig) -> int:
-    """Run a validated configuration and say how it went: exit code 0, or 1 with ``out/FAILED`` naming why."""
-    launcher = launch_script() if config.mode == "ros" else None
-    try:
-        metrics = run_direct_mode(config) if launcher is None else run_ros_mode(config, launcher)
-    except (RuntimeError, ValueError, OSError) as error:
-        return _run_failed(config.out, error)
-    (config.out / "FAILED").unlink(missing_ok=True)  # left by an earlier attempt
-    print(f"ramp {metrics['ramp']['avg_speed_mps']:.2f} m/s, mainline {metrics['mainline']['avg_speed_mps']:.2f} m/s, "
-          f"collisions {metrics['collisions']}, sim {metrics['sim_time_s']:.0f} s in {metrics['wall_time_s']:.0f} s "
-          f"-> {config.out / 'metrics.json'}", flush=True)
-    return 0
-
-
-def _run_failed(out: Path, error: Exception) -> int:
-    """A run that failed after its inputs were accepted: one line naming the cause and where its logs are,
-    ``out/FAILED`` holding the cause (so nobody mistakes the partial output for a result); exit code 1."""
-    cause = " ".join(str(error).split()) or type(error).__name__
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "FAILED").write_text(cause + "\n")
-    except OSError:
-        pass  # the cause may be the folder itself; the message below still names it
-    print(f"rampgame: the run failed: {cause} (partial output and logs in {out}, marked by {out / 'FAILED'})",
-          file=sys.stderr)
-    return 1
 
 
 def _floats(text: str) -> tuple[float, ...]:
@@ -180,6 +126,21 @@ def default_factors_file() -> Path:
     return Path(get_package_share_directory("rampgame_bringup")) / "config" / "sensitivity.yaml"
 
 
+def _launch(args: argparse.Namespace) -> int:
+    from rampgame_bringup.graph import GraphSpec, start
+
+    spec = GraphSpec.read(args.spec)
+    with open(spec.out / "graph.log", "w") as log:
+        graph = start(spec, log)
+        try:
+            code = graph.wait()
+        except KeyboardInterrupt:
+            graph.stop()
+            raise
+    print(f"the graph ended with exit code {code}; logs in {spec.out}")
+    return 0 if code == 0 else 1
+
+
 def _report(args: argparse.Namespace) -> int:
     from rampgame_bringup.report import write_report
 
@@ -214,8 +175,7 @@ def _drive(args: argparse.Namespace) -> int:
 
     scenario = ScenarioConfig.from_yaml(args.config) if args.config else None
     config = RunConfig.cell(args.demand, args.penetration, args.seed, args.out, args.duration, scenario)
-    metrics = run_drive(config, launch_script(), executable("rampgame_bringup", "teleop"), args.vehicle,
-                        gui=not args.no_gui)
+    metrics = run_drive(config, args.vehicle, gui=not args.no_gui)
     if metrics is None:
         return 130
     print(f"{metrics['human_vehicle']} driven for {metrics['human_steps']} steps; collisions {metrics['collisions']}"
@@ -301,6 +261,11 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run_arguments(study, mode="direct")
     study.set_defaults(handler=_sensitivity)
 
+    launch = sub.add_parser("launch", help="start a run's ROS graph again from its specification (the graph.json "
+                            "rampgame run --mode ros writes): one process per node, or composed")
+    launch.add_argument("spec", type=Path, help="a graph specification, DIR/graph.json")
+    launch.set_defaults(handler=_launch)
+
     report = sub.add_parser("report", help="rebuild report.md and plots from DIR/results.csv")
     report.add_argument("dir", type=Path, help="a sweep's output folder (with results.csv)")
     report.set_defaults(handler=_report)
@@ -338,29 +303,10 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
-def _interrupt(signum, frame) -> None:
-    raise KeyboardInterrupt(f"signal {signum}")
-
-
 def main(argv: list[str] | None = None) -> int:
     """Entry point of the ``rampgame`` console script."""
     args = build_parser().parse_args(argv)
     return guarded(args.handler, args)
-
-
-def guarded(command: Callable[[T], int], argument: T) -> int:
-    """``command(argument)``'s exit code; bad input is 2 with its message, an interruption 130."""
-    # a closed terminal or a kill ends a ROS run like Ctrl-C does: the graph is stopped, not left behind
-    for signum in (signal.SIGTERM, signal.SIGHUP):
-        signal.signal(signum, _interrupt)
-    try:
-        return command(argument)
-    except ValueError as error:
-        print(f"rampgame: {error}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("rampgame: interrupted", file=sys.stderr)
-        return 130
 
 
 if __name__ == "__main__":

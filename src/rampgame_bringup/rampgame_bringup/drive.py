@@ -1,6 +1,6 @@
 """``rampgame drive``: a person drives one vehicle among the CAVs, in real time, watching sumo-gui.
 
-The graph runs through scripts/launch.sh (bridge paced to the wall clock, the fleet, the
+The graph runs as for ``rampgame run --mode ros`` (bridge paced to the wall clock, the fleet, the
 markers and the recorder with a bag) while the ``teleop`` node reads the person's keys in this
 terminal. The vehicle is legacy to the CAVs (it never answers invitations); metrics.json names
 it and counts its driven steps, and the bag holds its states and every /driver_input.
@@ -13,9 +13,9 @@ import os
 import shutil
 import subprocess
 import time
-from pathlib import Path
 
-from rampgame_bringup.runner import RunConfig, reserved_domain, ros_metrics, start_graph, stop_graph
+from rampgame_bringup.graph import RunningGraph, executable
+from rampgame_bringup.runner import RunConfig, reserved_domain, ros_metrics, run_graph
 from rampgame_wire.enums import Origin
 from sumo_bridge.demand import departures
 from sumo_bridge.scenario import ScenarioConfig
@@ -45,17 +45,16 @@ def drive_config(config: RunConfig, vehicle: str | None, gui: bool) -> tuple[Run
     return driven, vehicle
 
 
-def run_drive(config: RunConfig, launch_script: Path, teleop: list[str], vehicle: str | None,
-              gui: bool) -> dict | None:
+def run_drive(config: RunConfig, vehicle: str | None, gui: bool) -> dict | None:
     """Run the graph, let the person drive from this terminal; metrics when the run ends, None if they quit."""
     config, vehicle = drive_config(config, vehicle, gui)
     print(f"you drive {vehicle} (a ramp vehicle); the run starts when everything is up. Output: {config.out}")
     start = time.monotonic()
-    with reserved_domain(config) as domain, open(config.out / "graph.log", "w") as log:
-        config = dataclasses.replace(config, domain_id=domain)
-        env = {**os.environ, "ROS_DOMAIN_ID": str(domain)}
-        graph = start_graph(config, launch_script, log)
+    teleop = executable("rampgame_observers", "teleop")
+
+    def drive(graph: RunningGraph) -> int | None:
         print(f"the graph is on ROS_DOMAIN_ID={config.domain_id} (export it for RViz or ros2 topic echo)")
+        env = {**os.environ, "ROS_DOMAIN_ID": str(config.domain_id)}
         try:
             finished = subprocess.run([*teleop, "--ros-args", "-p", f"vehicle_id:={vehicle}"], env=env,
                                       check=False).returncode == 0
@@ -63,7 +62,11 @@ def run_drive(config: RunConfig, launch_script: Path, teleop: list[str], vehicle
             finished = False
         if not finished:
             print("you quit before the end of the run: stopping it (no metrics)")
-            stop_graph(graph)
+            graph.stop()
             return None
-        code = graph.wait(timeout=120)
-    return ros_metrics(config, code, time.monotonic() - start)
+        return graph.wait()
+
+    with reserved_domain(config) as domain, open(config.out / "graph.log", "w") as log:
+        config = dataclasses.replace(config, domain_id=domain)
+        code = run_graph(config, log, drive)
+    return None if code is None else ros_metrics(config, code, time.monotonic() - start)

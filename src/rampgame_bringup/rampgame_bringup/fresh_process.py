@@ -31,7 +31,7 @@ def start_run(config: RunConfig, log: IO) -> subprocess.Popen:
 
 def main() -> int:
     """The child: read the configuration from standard input and run it."""
-    from rampgame_bringup.cli import execute_run, guarded
+    from rampgame_bringup.runner import execute_run, guarded
 
     config = pickle.load(sys.stdin.buffer)
     return guarded(execute_run, config)

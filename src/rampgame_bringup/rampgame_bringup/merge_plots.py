@@ -19,7 +19,7 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from rampgame_bringup.bag import read_messages  # noqa: E402
+from rampgame_observers.bag import read_messages  # noqa: E402
 from rampgame_wire import protocol as p  # noqa: E402
 from rampgame_wire.enums import LANE_RAMP, Role  # noqa: E402
 

@@ -15,7 +15,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from rampgame_bringup.overrides import describe, load_variants  # noqa: E402
-from rampgame_bringup.sweep import VARIANTS_FILE, read_csv  # noqa: E402
+from rampgame_bringup.results import VARIANTS_FILE, read_csv  # noqa: E402
 
 LEVELS = {3400.0: "Congested", 2400.0: "Moderate", 1400.0: "Light"}
 PENETRATIONS = (0.0, 0.3, 0.7, 1.0)
@@ -170,9 +170,9 @@ def write_report(out: Path) -> Path:
     _time_space(rows, demands, out / "time_space.png")
     if len(strategies) > 1:
         lines += _comparison(first_variant, strategies, demands)
+        _strategy_bars(first_variant, strategies, demands, out / "strategies.png")
     if len(variants) > 1:
         lines += _variant_table(all_rows, variants, demands)
-        _strategy_bars(all_rows, strategies, demands, out / "strategies.png")
     report = out / "report.md"
     report.write_text("\n".join(lines) + "\n")
     return report

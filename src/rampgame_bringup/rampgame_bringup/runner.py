@@ -6,34 +6,34 @@ import dataclasses
 import fcntl
 import importlib.metadata
 import json
-import math
 import os
 import random
 import signal
-import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from dataclasses import dataclass
 from pathlib import Path
+from typing import TypeVar
 
 import yaml
 
 from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_bringup.graph import PARAMS_FILE, SPEC_FILE, RunningGraph, fleet_names, graph_of, observer_names, start
+from rampgame_bringup.results import write_json
 from rampgame_cav.strategy import StrategyConfig, strategy_factory
 from rampgame_wire.config import flatten
-from sumo_bridge.core import BridgeCore
-from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, MetricsCollector, tripinfo_summary
-from rampgame_moves import MovesModel
+from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, VEHICLES_FILE, MetricsCollector, tripinfo_summary
+from rampgame_fuel import FuelModel
 from sumo_bridge.demand import departures, with_human_driver
 from sumo_bridge.frame import build_frame
 from sumo_bridge.scenario import ScenarioConfig
-from sumo_bridge.simulation import sumo_version
 
 MODES = ("ros", "direct")
 GRAPHS = ("processes", "composed")  # ros mode: one process per node (ros2 run), or all nodes in one process
+T = TypeVar("T")
 AUTO_DOMAINS = (1, 100)  # [from, to): a run without ROS_DOMAIN_ID gets a random domain of these
 
 
@@ -117,6 +117,8 @@ def software_versions() -> dict[str, str]:
     """Versions that results depend on."""
     names = ("ros-jazzy-rclpy", "libsumo", "numpy", "rosbags")
     versions = {n: importlib.metadata.version(n) for n in names}
+    from sumo_bridge.simulation import sumo_version  # SUMO only where a run needs it (not rampgame analyze)
+
     versions["eclipse-sumo"] = sumo_version()
     versions["python"] = sys.version.split()[0]
     return versions
@@ -167,27 +169,14 @@ def assemble_metrics(config: RunConfig, collected: dict, bridge_summary: dict, t
     return out
 
 
-def write_json(path: Path, document: dict) -> None:
-    """Write JSON atomically (NaN/inf as null), so a crash never leaves a half-written file."""
-    def clean(value):
-        if isinstance(value, float) and not math.isfinite(value):
-            return None
-        if isinstance(value, dict):
-            return {k: clean(v) for k, v in value.items()}
-        if isinstance(value, (list, tuple)):
-            return [clean(v) for v in value]
-        return value
-    tmp = path.with_suffix(".tmp")
-    tmp.write_text(json.dumps(clean(document), indent=2, sort_keys=True) + "\n")
-    tmp.replace(path)
-
-
 def run_direct_mode(config: RunConfig) -> dict:
-    """Bridge core and agents in this process."""
+    """The scenario run (SUMO, radar, V2V) and the agents in this process."""
     scenario = config.scenario
     config.out.mkdir(parents=True, exist_ok=True)
     start = time.monotonic()
-    core = BridgeCore(scenario, config.out / "sumo")
+    from sumo_bridge.scenario_run import ScenarioRun
+
+    core = ScenarioRun(scenario, config.out / "sumo")
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
     try:
         run_direct(core, DirectAgents(core, config.strategy_name, config.strategy), collector.observe_data)
@@ -195,7 +184,7 @@ def run_direct_mode(config: RunConfig) -> dict:
         core.close()
     summary = {"steps": core.current.step, "sim_time_s": core.current.time, "truncated": core.truncated,
                **vars(core.counters)}
-    collected = collector.result(MovesModel.load())
+    collected = collector.result(FuelModel.load())
     collector.write_trajectories(config.out / TRAJECTORIES_FILE)
     metrics = assemble_metrics(config, collected, summary, core.tripinfo_file,
                                lambda v: 1 if core.is_ramp_vehicle(v) else 0, time.monotonic() - start)
@@ -210,7 +199,8 @@ def ros_parameter_file(config: RunConfig, path: Path) -> Path:
         **{f"scenario.{k}": v for k, v in flatten(config.scenario).items()},
         **{f"strategy.{k}": v for k, v in flatten(config.strategy).items()},
         "output_dir": str(config.out / "sumo"),
-        "agent_hosts": config.fleets if config.scenario.demand.penetration > 0 else 0,
+        "agent_host_names": fleet_names(config.fleets),
+        "observer_names": observer_names(config) or [""],
         "strategy_name": config.strategy_name,
         "partition_count": config.fleets,
     }}}
@@ -243,62 +233,92 @@ def reserved_domain(config: RunConfig) -> Iterator[int]:
     raise RuntimeError(f"every automatic DDS domain {AUTO_DOMAINS} is held by another run: set ROS_DOMAIN_ID")
 
 
-def start_graph(config: RunConfig, launch_script: Path, log) -> subprocess.Popen:
-    """Start the graph through scripts/launch.sh in a session of its own; its output goes to ``log``.
-
-    Its DDS domain is ``config.domain_id`` (see :func:`reserved_domain`), else the caller's; named in the log."""
-    config.out.mkdir(parents=True, exist_ok=True)
-    params = ros_parameter_file(config, config.out / "graph_params.yaml")
-    command = [str(launch_script), "--params", str(params), "--out", str(config.out), "--graph", config.graph,
-               "--fleets", str(config.fleets)]
-    if config.bag:
-        command += ["--bag", str(config.bag)]
-    command += ["--markers"] * config.markers + ["--dashboard"] * config.dashboard
-    env = dict(os.environ)
-    if config.domain_id is not None:
-        env["ROS_DOMAIN_ID"] = str(config.domain_id)
-    log.write(f"[rampgame] graph on ROS_DOMAIN_ID={env.get('ROS_DOMAIN_ID', 0)}\n")
-    log.flush()
-    # with the dashboard, the graph's standard error (the dashboard's line) stays on the terminal
-    return subprocess.Popen(command, stdout=log, stderr=None if config.dashboard else subprocess.STDOUT, env=env,
-                            start_new_session=True)
-
-
-def stop_graph(process: subprocess.Popen) -> None:
-    """Interrupt the graph (launch.sh stops every process of it) and wait for it."""
-    os.killpg(process.pid, signal.SIGINT)
-    process.wait(timeout=30)
-
-
-def run_ros_mode(config: RunConfig, launch_script: Path) -> dict:
-    """The graph as separate processes through scripts/launch.sh, then metrics from its outputs."""
+def run_ros_mode(config: RunConfig) -> dict:
+    """The graph (:mod:`rampgame_bringup.graph`: one process per node, or composed), then metrics from its outputs."""
     start = time.monotonic()
     config.out.mkdir(parents=True, exist_ok=True)
     with reserved_domain(config) as domain, open(config.out / "graph.log", "w") as log:
-        process = start_graph(dataclasses.replace(config, domain_id=domain), launch_script, log)
-        try:
-            code = process.wait()
-        except KeyboardInterrupt:
-            stop_graph(process)
-            raise
+        config = dataclasses.replace(config, domain_id=domain)
+        code = run_graph(config, log, lambda graph: graph.wait())
     return ros_metrics(config, code, time.monotonic() - start)
+
+
+def run_graph(config: RunConfig, log, until: Callable[[RunningGraph], int]) -> int:
+    """Write the graph's parameter file and specification, start it on the run's DDS domain (``config.domain_id``,
+    else the caller's), and return ``until(graph)``; an interruption stops every node of it."""
+    params = ros_parameter_file(config, config.out / PARAMS_FILE)
+    spec = graph_of(config, params)
+    spec.write(config.out / SPEC_FILE)
+    env = dict(os.environ)
+    if config.domain_id is not None:
+        env["ROS_DOMAIN_ID"] = str(config.domain_id)
+    log.write(f"[rampgame] graph on ROS_DOMAIN_ID={env.get('ROS_DOMAIN_ID', 0)}: "
+              f"{', '.join(n.name for n in spec.nodes)}{' (composed)' if spec.composed else ''}\n")
+    log.flush()
+    graph = start(spec, log, env)
+    try:
+        return until(graph)
+    except BaseException:
+        graph.stop()
+        raise
 
 
 def ros_metrics(config: RunConfig, code: int, wall: float) -> dict:
     """metrics.json of a finished graph run from the bridge's summary and metrics."""
     if code != 0:
         raise RuntimeError(f"the ROS graph exited with {code}; see {config.out / 'graph.log'}")
-    scenario = config.scenario
     bridge_out = config.out / "sumo"
     summary = json.loads((bridge_out / "bridge_summary.json").read_text())
     collected = json.loads((bridge_out / COLLECTED_FILE).read_text())
     (bridge_out / TRAJECTORIES_FILE).replace(config.out / TRAJECTORIES_FILE)
-    origin = {d.vehicle_id: d.origin for d in _departures(scenario)}
+    ramp = set(json.loads((bridge_out / VEHICLES_FILE).read_text())["ramp"])
     metrics = assemble_metrics(config, collected, summary, config.out / "sumo" / "tripinfo.xml",
-                               lambda v: origin.get(v, 0), wall)
+                               lambda v: 1 if v in ramp else 0, wall)
     write_json(config.out / "metrics.json", metrics)
     return metrics
 
 
-def _departures(scenario: ScenarioConfig):
-    return departures(scenario.demand, scenario.network.geometry.mainline_lanes)
+def execute_run(config: RunConfig) -> int:
+    """Run a validated configuration and say how it went: exit code 0, or 1 with ``out/FAILED`` naming why."""
+    try:
+        metrics = run_ros_mode(config) if config.mode == "ros" else run_direct_mode(config)
+    except (RuntimeError, ValueError, OSError) as error:
+        return _run_failed(config.out, error)
+    (config.out / "FAILED").unlink(missing_ok=True)  # left by an earlier attempt
+    print(f"ramp {metrics['ramp']['avg_speed_mps']:.2f} m/s, mainline {metrics['mainline']['avg_speed_mps']:.2f} m/s, "
+          f"collisions {metrics['collisions']}, sim {metrics['sim_time_s']:.0f} s in {metrics['wall_time_s']:.0f} s "
+          f"-> {config.out / 'metrics.json'}", flush=True)
+    return 0
+
+
+def _run_failed(out: Path, error: Exception) -> int:
+    """A run that failed after its inputs were accepted: one line naming the cause and where its logs are,
+    ``out/FAILED`` holding the cause (so nobody mistakes the partial output for a result); exit code 1."""
+    cause = " ".join(str(error).split()) or type(error).__name__
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "FAILED").write_text(cause + "\n")
+    except OSError:
+        pass  # the cause may be the folder itself; the message below still names it
+    print(f"rampgame: the run failed: {cause} (partial output and logs in {out}, marked by {out / 'FAILED'})",
+          file=sys.stderr)
+    return 1
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def guarded(command: Callable[[T], int], argument: T) -> int:
+    """``command(argument)``'s exit code; bad input is 2 with its message, an interruption 130."""
+    # a closed terminal or a kill ends a ROS run like Ctrl-C does: the graph is stopped, not left behind
+    for signum in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(signum, _interrupt)
+    try:
+        return command(argument)
+    except ValueError as error:
+        print(f"rampgame: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("rampgame: interrupted", file=sys.stderr)
+        return 130

@@ -14,7 +14,7 @@ import statistics
 from pathlib import Path
 
 from rampgame_bringup.report import cell_values
-from rampgame_bringup.sweep import read_csv
+from rampgame_bringup.results import read_csv
 
 BASELINE_CAMPAIGN = "grid"
 

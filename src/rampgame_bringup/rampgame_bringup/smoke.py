@@ -1,11 +1,11 @@
-"""A short all-legacy scenario through the bridge core: proves the SUMO stack end to end."""
+"""A short all-legacy scenario through a scenario run: proves the SUMO stack end to end."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 from pathlib import Path
 
-from sumo_bridge.core import BridgeCore
+from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.scenario import ScenarioConfig
 
 
@@ -24,7 +24,7 @@ def run_smoke(out_dir: Path, flow_veh_per_h: float = 1400.0, duration: float = 1
     """Run ``duration`` s of demand and keep stepping until the network is empty."""
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=flow_veh_per_h, duration=duration,
                                         penetration=0.0, seed=seed)
-    core = BridgeCore(scenario, out_dir)
+    core = ScenarioRun(scenario, out_dir)
     try:
         while not core.finished:
             core.advance([])

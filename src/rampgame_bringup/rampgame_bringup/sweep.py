@@ -12,15 +12,15 @@ see docs/cluster.md.
 
 from __future__ import annotations
 
-import csv
 import dataclasses
 import itertools
 import json
 import signal
 import subprocess
 import sys
+import threading
 import time
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable
 from concurrent.futures import ThreadPoolExecutor, as_completed
 from dataclasses import dataclass
 from pathlib import Path
@@ -29,20 +29,11 @@ import yaml
 
 from rampgame_bringup.fresh_process import start_run
 from rampgame_bringup.overrides import Variant, apply
+from rampgame_bringup.results import VARIANTS_FILE, row_of, write_csv
 from rampgame_bringup.runner import RunConfig
 
-CSV_COLUMNS = [
-    "demand", "penetration", "seed", "strategy", "status", "ramp_avg_speed_mps", "mainline_avg_speed_mps",
-    "ramp_fuel_g_per_mile", "mainline_fuel_g_per_mile", "ramp_fuel_g_per_mile_hbefa",
-    "mainline_fuel_g_per_mile_hbefa", "ramp_travel_time_s", "mainline_travel_time_s",
-    "ramp_tripinfo_avg_speed_mps", "mainline_tripinfo_avg_speed_mps", "ramp_stops_per_vehicle",
-    "mainline_stops_per_vehicle", "merged", "merged_within_zone", "min_ttc_s", "collisions", "cav_collisions",
-    "teleports", "cav_teleports", "emergency_brakes", "cav_emergency_brakes", "clamped_commands", "vehicles_inserted",
-    "vehicles_arrived", "fallback_steps", "rejected_commands", "uncommanded_lane_changes", "max_zone_end_wait_s",
-    "cav_max_zone_end_wait_s", "humans_yield_to_cavs", "sim_time_s", "wall_time_s", "mode", "run_dir", "variant",
-]  # then one column per overridden parameter, named by its key
+
 CLUSTER_CONNECT_TIMEOUT_S = 10  # s to reach the scheduler
-VARIANTS_FILE = "variants.yaml"  # a sweep's variants, in its output folder (the format --variants reads)
 
 
 @dataclass(frozen=True)
@@ -110,37 +101,9 @@ def _identity(spec: SweepSpec, cell: Cell) -> dict:
             "variant": cell.variant, **spec.variants[cell.variant]}
 
 
-def row_of(metrics: dict, identity: dict, folder: Path) -> dict:
-    """One results.csv row from a metrics.json document (``identity``: the run's cell and variant columns)."""
-    r, m = metrics["ramp"], metrics["mainline"]
-    return {
-        **identity,
-        "status": "ok",
-        "ramp_avg_speed_mps": r["avg_speed_mps"], "mainline_avg_speed_mps": m["avg_speed_mps"],
-        "ramp_fuel_g_per_mile": r["fuel_g_per_mile"], "mainline_fuel_g_per_mile": m["fuel_g_per_mile"],
-        "ramp_fuel_g_per_mile_hbefa": r["fuel_g_per_mile_hbefa"],
-        "mainline_fuel_g_per_mile_hbefa": m["fuel_g_per_mile_hbefa"],
-        "ramp_travel_time_s": r["travel_time_s"], "mainline_travel_time_s": m["travel_time_s"],
-        "ramp_tripinfo_avg_speed_mps": r["tripinfo_avg_speed_mps"],
-        "mainline_tripinfo_avg_speed_mps": m["tripinfo_avg_speed_mps"],
-        "ramp_stops_per_vehicle": r["stops_per_vehicle"], "mainline_stops_per_vehicle": m["stops_per_vehicle"],
-        "merged": metrics["merge"]["merged"], "merged_within_zone": metrics["merge"]["within_zone"],
-        "min_ttc_s": metrics["safety"]["min_ttc_s"], "collisions": metrics["collisions"],
-        "cav_collisions": metrics["cav_collisions"], "teleports": metrics["teleports"],
-        "cav_teleports": metrics["cav_teleports"],
-        "emergency_brakes": metrics["emergency_brakes"], "cav_emergency_brakes": metrics["cav_emergency_brakes"],
-        "clamped_commands": metrics["clamped_commands"], "vehicles_inserted": metrics["vehicles_inserted"],
-        "vehicles_arrived": metrics["vehicles_arrived"], "fallback_steps": metrics["fallback_steps"],
-        "rejected_commands": metrics["rejected_commands"],
-        "uncommanded_lane_changes": metrics["uncommanded_lane_changes"],
-        "max_zone_end_wait_s": metrics["safety"]["max_zone_end_wait_s"],
-        "cav_max_zone_end_wait_s": metrics["safety"]["cav_max_zone_end_wait_s"],
-        "humans_yield_to_cavs": metrics["humans_yield_to_cavs"], "sim_time_s": metrics["sim_time_s"],
-        "wall_time_s": metrics["wall_time_s"], "mode": metrics["mode"], "run_dir": str(folder),
-    }
-
-
 _RUNNING: set[subprocess.Popen] = set()  # the runs in progress, stopped with the sweep
+_STARTING = threading.Lock()  # a run starts and is registered, or the sweep stops: never in between
+_STOPPING = threading.Event()
 
 
 def _one(spec: SweepSpec, cell: Cell) -> dict:
@@ -149,8 +112,12 @@ def _one(spec: SweepSpec, cell: Cell) -> dict:
     if not (metrics_file.exists() and not spec.force):
         folder.mkdir(parents=True, exist_ok=True)
         with open(folder / "run.log", "w") as log:
-            process = start_run(spec.base_of(cell).for_cell(cell.demand, cell.penetration, cell.seed, folder), log)
-            _RUNNING.add(process)
+            with _STARTING:
+                if _STOPPING.is_set():
+                    return {**_identity(spec, cell), "status": "not started (sweep stopped)", "run_dir": str(folder)}
+                process = start_run(spec.base_of(cell).for_cell(cell.demand, cell.penetration, cell.seed, folder),
+                                    log)
+                _RUNNING.add(process)
             try:
                 code = process.wait()
             finally:
@@ -186,12 +153,15 @@ def _run_locally(spec: SweepSpec, cells: list, rows: list[dict], start: float, p
         try:
             _collect(as_completed(futures), rows, len(cells), start, progress)
         except KeyboardInterrupt:  # Ctrl-C, SIGTERM, SIGHUP: no new run starts, the running ones are stopped
+            with _STARTING:
+                _STOPPING.set()
+                running = list(_RUNNING)
             pool.shutdown(wait=False, cancel_futures=True)
-            for process in list(_RUNNING):
+            for process in running:
                 # rampgame run stops its graph on SIGTERM as on Ctrl-C; SIGINT would not reach a run that
                 # inherited SIGINT ignored (a sweep started in the background of a non-interactive shell)
                 process.send_signal(signal.SIGTERM)
-            for process in list(_RUNNING):
+            for process in running:
                 process.wait()
             raise
 
@@ -231,28 +201,3 @@ def _collect(completed: Iterable, rows: list[dict], total: int, start: float, pr
               f"s={row['seed']}: {status}; elapsed {elapsed:.0f} s, ETA {eta:.0f} s", file=progress, flush=True)
         if row["status"] != "ok":
             print(f"  run failed, log: {row['run_dir']}/run.log", file=progress, flush=True)
-
-
-def write_csv(path: Path, rows: list[dict], override_keys: Sequence[str] = ()) -> None:
-    """results.csv, one row per run: :data:`CSV_COLUMNS`, then a column per overridden parameter."""
-    tmp = path.with_suffix(".tmp")
-    with open(tmp, "w", newline="") as f:
-        writer = csv.DictWriter(f, fieldnames=[*CSV_COLUMNS, *override_keys], extrasaction="ignore")
-        writer.writeheader()
-        writer.writerows(rows)
-    tmp.replace(path)
-
-
-def read_csv(path: Path) -> list[dict]:
-    """Rows of a results.csv (numbers parsed; ``strategy`` "" and ``variant`` 0 where an older file has no such
-    column)."""
-    def parse(key: str, value: str):
-        if key == "strategy":
-            return value
-        try:
-            return float(value)
-        except ValueError:
-            return value
-    with open(path, newline="") as f:
-        return [{"strategy": "", "variant": 0.0, **{k: parse(k, v) for k, v in row.items()}}
-                for row in csv.DictReader(f)]

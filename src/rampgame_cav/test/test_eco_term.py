@@ -9,8 +9,8 @@ import pytest
 from rampgame_cav.strategy import StrategyConfig
 from rampgame_cav.strategy.costs import eco, passenger_car, predicted_fuel
 from rampgame_cav.strategy.model import EgoState
-from rampgame_cav.strategy.pipeline import Competitor, GameTheoryStrategy
-from rampgame_moves import FUEL_PER_CO2
+from rampgame_cav.strategy.game_theory import Competitor, GameTheoryStrategy
+from rampgame_fuel import FUEL_PER_CO2
 from rampgame_wire.enums import LANE_RAMP, Origin
 
 MOVES = passenger_car()

@@ -3,7 +3,7 @@
 The bridge turns its step arrays into messages (:func:`vehicle_states`, :func:`radar_detections`,
 :func:`step_info`) and command batches back into :class:`~rampgame_wire.records.Command`
 records (:func:`commands_from`); an agent host turns the messages into columns
-(:func:`state_columns`, :func:`radar_columns`, :func:`v2v_entries`) and its decisions into a
+(:func:`state_columns`, :func:`radar_columns`, :func:`v2v_messages`) and its decisions into a
 batch (:func:`set_commands`, :func:`append_v2v`). Direct mode joins the radar with the step's
 arrays exactly as the messages do (:func:`radar_targets`). Readers of both state topics pair
 them by step (:class:`StatePairs`).
@@ -13,79 +13,19 @@ from __future__ import annotations
 
 import array
 from collections.abc import Sequence
-from typing import Protocol
 
 import numpy as np
 from rampgame_msgs.msg import (CavCommands, GameInvitations, GameResponses, RadarDetections, RunStatus, StepInfo,
                                VehicleStates)
 
-from rampgame_wire.enums import NO_LANE_CHANGE
+from rampgame_wire.enums import NO_LANE_CHANGE, Origin, V2VKind
 from rampgame_wire.protocol import TOPIC_CAV_STATES, TOPIC_LEGACY_STATES, stamp
-from rampgame_wire.records import Command
+from rampgame_wire.records import Command, StepData, V2VMessage
 
 AGENT_STATE_FIELDS = ("origin", "lane", "s", "speed", "acceleration", "length")  # what an agent reads of a CAV
 _STATE_ARRAYS = (("origin", "B"), ("lane", "b"), ("s", "d"), ("speed", "d"), ("acceleration", "d"), ("length", "d"),
                  ("x", "d"), ("y", "d"), ("heading", "d"))
 _DTYPES = {"B": np.uint8, "b": np.int8, "I": np.uint32, "d": np.float64}
-
-
-class RadarArrays(Protocol):
-    """One step's detections (sumo_bridge.radar.RadarReturns): indices into the step's arrays."""
-
-    first: np.ndarray
-    count: np.ndarray
-    target: np.ndarray
-    sensor: np.ndarray
-    distance: np.ndarray
-    range_rate: np.ndarray
-
-
-class Delivery(Protocol):
-    """A V2V message due at its recipient this step (sumo_bridge.v2v.Delivery)."""
-
-    recipient: str
-    sender: str
-    kind: int
-    sent_step: int
-
-
-class StepArrays(Protocol):
-    """One step's state as parallel arrays (sumo_bridge.core.StepData)."""
-
-    step: int
-    time: float
-    ids: tuple[str, ...]
-    origin: np.ndarray
-    lane: np.ndarray
-    s: np.ndarray
-    speed: np.ndarray
-    acceleration: np.ndarray
-    length: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    heading: np.ndarray
-    controlled: np.ndarray
-    radar: RadarArrays
-    active_cavs: tuple[str, ...]
-    entered: tuple[str, ...]
-    left: tuple[str, ...]
-    deliveries: tuple[Delivery, ...]
-
-
-class V2VFields(Protocol):
-    """What a V2V batch carries of one message (rampgame_cav.strategy.V2VMessage)."""
-
-    sender: str
-    recipient: str
-    sent_step: int
-    s: float
-    speed: float
-    acceleration: float
-    length: float
-    origin: int
-    lane: int
-    cost_lead: float
-    cost_follow: float
 
 
 # -- bridge -> agents and observers ---------------------------------------------------------------
@@ -95,7 +35,7 @@ def _typed(code: str, values: np.ndarray) -> array.array:
     return array.array(code, np.ascontiguousarray(values, _DTYPES[code]).tobytes())
 
 
-def vehicle_states(data: StepArrays, mask: np.ndarray, frame_id: str = "merge") -> VehicleStates:
+def vehicle_states(data: StepData, mask: np.ndarray, frame_id: str = "merge") -> VehicleStates:
     """The VehicleStates message of the vehicles selected by boolean ``mask``."""
     msg = VehicleStates()
     msg.header.stamp = stamp(data.time)
@@ -108,13 +48,13 @@ def vehicle_states(data: StepArrays, mask: np.ndarray, frame_id: str = "merge") 
     return msg
 
 
-def radar_targets(data: StepArrays) -> tuple[list[str], np.ndarray, np.ndarray]:
+def radar_targets(data: StepData) -> tuple[list[str], np.ndarray, np.ndarray]:
     """Each detection's target id, logical lane and length: the radar joined with the step's arrays."""
     target = data.radar.target
     return [data.ids[i] for i in target.tolist()], data.lane[target], data.length[target]
 
 
-def radar_detections(data: StepArrays) -> RadarDetections:
+def radar_detections(data: StepData) -> RadarDetections:
     """The RadarDetections message of every active CAV."""
     r = data.radar
     track_id, lane, length = radar_targets(data)
@@ -134,7 +74,7 @@ def radar_detections(data: StepArrays) -> RadarDetections:
     return msg
 
 
-def step_info(data: StepArrays, step_length: float) -> StepInfo:
+def step_info(data: StepData, step_length: float) -> StepInfo:
     """The StepInfo tick of a step."""
     msg = StepInfo()
     msg.header.stamp = stamp(data.time)
@@ -206,7 +146,7 @@ _V2V_FIELDS = ("sender", "recipient", "s", "speed", "acceleration", "length", "o
                "cost_follow")
 
 
-def append_v2v(batch: GameInvitations | GameResponses, m: V2VFields) -> None:
+def append_v2v(batch: GameInvitations | GameResponses, m: V2VMessage) -> None:
     """Add one V2V message to an invitation or response batch."""
     for name in _V2V_FIELDS:
         getattr(batch, name).append(int(getattr(m, name)) if name in ("origin", "lane") else getattr(m, name))
@@ -223,6 +163,23 @@ def v2v_entries(msg: GameInvitations | GameResponses) -> tuple[list[tuple], int]
     entries = [(columns[0][i], columns[1][i], *(float(c[i]) for c in columns[2:6]), int(columns[6][i]),
                 int(columns[7][i]), float(columns[8][i]), float(columns[9][i])) for i in range(n)]
     return entries, max(lengths) - n
+
+
+def v2v_messages(msg: GameInvitations | GameResponses, kind: V2VKind
+                 ) -> tuple[list[tuple[tuple[str, str, int, int], V2VMessage | None]], int]:
+    """The batch's messages by key (recipient, sender, kind, sent step), None for a malformed one (a non-finite
+    or negative value, an unknown origin: a CAV cannot trust it), and how many entries of ragged arrays were
+    cut (past the shortest array)."""
+    entries, ragged = v2v_entries(msg)
+    messages = []
+    for sender, recipient, s, speed, acceleration, length, origin, lane, cost_lead, cost_follow in entries:
+        key = (recipient, sender, int(kind), msg.step)
+        try:
+            messages.append((key, V2VMessage(kind, sender, recipient, msg.step, s, speed, acceleration, length,
+                                             Origin(origin), lane, cost_lead, cost_follow)))
+        except ValueError:
+            messages.append((key, None))
+    return messages, ragged
 
 
 # -- messages -> agent columns ---------------------------------------------------------------------

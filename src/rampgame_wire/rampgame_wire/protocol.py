@@ -9,8 +9,6 @@ See docs/architecture.md for one step's sequence.
 
 from __future__ import annotations
 
-import hashlib
-
 from builtin_interfaces.msg import Time
 from rclpy.qos import DurabilityPolicy, HistoryPolicy, QoSProfile, ReliabilityPolicy
 
@@ -45,10 +43,3 @@ def stamp(time_s: float) -> Time:
     """builtin_interfaces/Time of a simulation time in seconds."""
     sec = int(time_s)
     return Time(sec=sec, nanosec=int(round((time_s - sec) * 1e9)))
-
-
-def partition_of(vehicle_id: str, partitions: int) -> int:
-    """Stable partition of a vehicle among ``partitions`` fleets (the same in every process): the fleet
-    with ``partition_index`` i hosts the CAVs of partition i, and the bridge knows whose a new CAV is."""
-    digest = hashlib.blake2b(vehicle_id.encode(), digest_size=8).digest()
-    return int.from_bytes(digest, "big") % partitions

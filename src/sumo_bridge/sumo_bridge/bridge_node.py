@@ -1,56 +1,57 @@
-"""The ``sumo_bridge`` node: a thin DDS adapter around :class:`~sumo_bridge.core.BridgeCore`.
+"""The ``sumo_bridge`` node: SUMO over DDS, in lockstep with the CAV agents.
 
-Lockstep (pattern of carla-ros-bridge's synchronous mode): step k's states, radar and
-StepInfo go out with step id k; the node waits until every active CAV's command for step k
-has arrived on /cav_commands, applies them and steps SUMO. A CAV whose command is missing
-when ``bridge.command_timeout`` (wall clock) expires becomes an *orphan*: SUMO's driver model
-drives it and the bridge stops waiting for it, so a dead or stalled host costs one timeout,
-not one per step, and the run never hangs. Any command for an orphan (a restarted host
-catching up) makes the bridge wait for it again. The run's metrics are computed here, from the
-same per-step data direct mode uses (``collected_metrics.json`` and ``trajectories.npz`` in
+The node adapts two transport-free parts to DDS: :class:`~sumo_bridge.scenario_run.ScenarioRun` (SUMO,
+the radar and the V2V channel, stepped with the commands of a step) and
+:class:`~sumo_bridge.lockstep.LockstepSession` with :class:`~sumo_bridge.lockstep.RecorderWindow` and
+:class:`~sumo_bridge.lockstep.StartupGate` (whom the bridge waits for, and when it stops waiting:
+orphans, gone hosts, the recorder's window, startup by name). Step k's states, radar and StepInfo go
+out with step id k; when every active CAV's command for k is in, SUMO steps (pattern of
+carla-ros-bridge's synchronous mode). Events drive the loop: a command batch, a recorder's progress,
+the step's deadline timer, and a timer armed for the executor's next turn while no CAV is waited for.
+The run's metrics are computed here, from the same per-step data direct mode uses
+(``collected_metrics.json``, ``trajectories.npz`` and, for the tripinfo classes, ``vehicles.json`` in
 ``output_dir``), so they never depend on a subscriber keeping up. Parameters: the scenario tree under
-``scenario.*`` (see :mod:`sumo_bridge.scenario`), ``output_dir``, and ``agent_hosts``: the
-number of agent processes whose /step subscription and /cav_commands publisher must be
-discovered before step 0 is published (``startup_timeout`` bounds that wait).
+``scenario.*`` (see :mod:`sumo_bridge.scenario`), ``output_dir``, ``agent_host_names`` and
+``observer_names`` (the nodes whose readers and command writers are waited for, by name, before step 0;
+``startup_timeout`` bounds it), ``recorder_window``.
 """
 
 from __future__ import annotations
 
-import argparse
 import json
 import math
-import sys
 import time
 from pathlib import Path
 
-import rclpy
 from rampgame_msgs.msg import (CavCommands, DriverInput, RadarDetections, RunStatus, ScenarioInfo, StepInfo,
                                VehicleStates)
 from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rclpy.duration import Duration
-from rclpy.exceptions import InvalidParameterValueException
-from rclpy.executors import ExternalShutdownException
-from rclpy.experimental import EventsExecutor
+from rclpy.event_handler import PublisherEventCallbacks, SubscriptionEventCallbacks
+from rclpy.exceptions import ParameterUninitializedException
 from rclpy.node import Node
-from rclpy.utilities import remove_ros_args
+from rclpy.parameter import Parameter
 from rosgraph_msgs.msg import Clock
 from std_msgs.msg import UInt64
 
+from rampgame_fuel import FuelModel
 from rampgame_wire.conversions import commands_from, radar_detections, status_counts, step_info, vehicle_states
+from rampgame_wire.node_main import run_node
+from rampgame_wire.parameters import config_mapping_from_parameters, declare_config_parameters, reject_changes_of
 from rampgame_wire.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, RECORDER_PROGRESS_EVERY, STEP_QOS,
                                     TOPIC_CAV_STATES, TOPIC_CLOCK, TOPIC_COMMANDS, TOPIC_DRIVER_INPUT,
                                     TOPIC_LEGACY_STATES, TOPIC_RADAR, TOPIC_RECORDER_PROGRESS, TOPIC_RUN_STATUS,
-                                    TOPIC_SCENARIO, TOPIC_STEP, partition_of, stamp)
-from rampgame_wire.parameters import config_mapping_from_parameters, declare_config_parameters, reject_changes_of
+                                    TOPIC_SCENARIO, TOPIC_STEP, stamp)
 from rampgame_wire.records import Command
-from sumo_bridge.core import BridgeCore, DriverInput as DriverInputRecord
-from sumo_bridge.metrics import MetricsCollector
-from rampgame_moves import MovesModel
+from sumo_bridge.scenario_run import ScenarioRun, DriverInput as DriverInputRecord
+from sumo_bridge.lockstep import LockstepSession, RecorderWindow, StartupGate, readers_ready
+from sumo_bridge.metrics import VEHICLES_FILE, MetricsCollector
 from sumo_bridge.scenario import UNIT_RANGES, ScenarioConfig
 
-FREE_RUN_BURST = 200  # steps advanced per timer tick while no CAV is active
+FREE_RUN_BURST = 200  # steps advanced in one callback while no CAV is active (then the executor's turn)
 FINISH_ACK_TIMEOUT_S = 10.0
 RECORDER_TIMEOUT_S = 30.0  # s of wall time a recorder may stay silent while the bridge waits for it
+STARTUP_RETRY_S = 0.1  # before step 0: the discovery graph is read again this often, besides each match event
 
 
 class SumoBridgeNode(Node):
@@ -60,15 +61,15 @@ class SumoBridgeNode(Node):
         super().__init__("sumo_bridge", **kwargs)
         self._names = declare_config_parameters(self, "scenario", ScenarioConfig(), UNIT_RANGES)
         self.declare_parameter("output_dir", "results/bridge")
-        self.declare_parameter("agent_hosts", 1, ParameterDescriptor(
-            description="agent processes (fleets, single agents) to wait for before step 0; 0: do not wait",
-            integer_range=[IntegerRange(from_value=0, to_value=64, step=1)]))
-        self.declare_parameter("observers", 0, ParameterDescriptor(
-            description="extra subscribers of /legacy_states (recorders) to wait for before step 0",
-            integer_range=[IntegerRange(from_value=0, to_value=16, step=1)]))
+        self.declare_parameter("agent_host_names", Parameter.Type.STRING_ARRAY, ParameterDescriptor(
+            description="node names of the agent hosts (fleets, single agents) whose /step readers and "
+                        "/cav_commands writers step 0 waits for (default: cav_fleet)"))
+        self.declare_parameter("observer_names", Parameter.Type.STRING_ARRAY, ParameterDescriptor(
+            description="node names of the recorders whose readers step 0 waits for and whose "
+                        "/recorder/progress paces the bridge (default: none)"))
         self.declare_parameter("recorder_window", 500, ParameterDescriptor(
             description="steps the bridge may run ahead of the last step its recorder holds whole "
-                        "(/recorder/progress; with observers > 0), so that a slow recorder loses nothing",
+                        "(/recorder/progress; with observer_names), so that a slow recorder loses nothing",
             integer_range=[IntegerRange(from_value=RECORDER_PROGRESS_EVERY * 2, to_value=1900, step=1)]))
         self.declare_parameter("startup_timeout", 30.0, ParameterDescriptor(
             description="s of wall time to wait for the agent hosts before starting anyway"))
@@ -77,45 +78,86 @@ class SumoBridgeNode(Node):
             lambda name: name.startswith("scenario.") or name == "output_dir",
             "are fixed once the scenario has been loaded"))
         self.output_dir = Path(self.get_parameter("output_dir").value)
-        self.core = BridgeCore(scenario, self.output_dir)
+        self.core = ScenarioRun(scenario, self.output_dir)
         self.scenario = scenario
         self.metrics = MetricsCollector(scenario.bridge.step_length, self.core.frame.merge_zone_length)
         self.done = False
-        self._pub_clock = self.create_publisher(Clock, TOPIC_CLOCK, CLOCK_QOS)
-        self._pub_legacy = self.create_publisher(VehicleStates, TOPIC_LEGACY_STATES, STEP_QOS)
-        self._pub_cavs = self.create_publisher(VehicleStates, TOPIC_CAV_STATES, STEP_QOS)
-        self._pub_radar = self.create_publisher(RadarDetections, TOPIC_RADAR, STEP_QOS)
-        self._pub_step = self.create_publisher(StepInfo, TOPIC_STEP, STEP_QOS)
-        self._pub_status = self.create_publisher(RunStatus, TOPIC_RUN_STATUS, STEP_QOS)
+        has_cavs = any(d.is_cav for d in self.core.departures)
+        self.hosts = self._string_list("agent_host_names", ["cav_fleet"]) if has_cavs else []
+        self.observers = self._string_list("observer_names", [])
+        self.session = LockstepSession(scenario.bridge.command_timeout, time.monotonic, self.core.host_of)
+        self.recorder = RecorderWindow(self.get_parameter("recorder_window").value, RECORDER_TIMEOUT_S,
+                                       time.monotonic) if self.observers else None
+        self._gate = StartupGate(self.get_parameter("startup_timeout").value, time.monotonic)
+        self.started = False
+        matched = PublisherEventCallbacks(matched=lambda _: self._try_start())
+        self._pub_clock = self.create_publisher(Clock, TOPIC_CLOCK, CLOCK_QOS, event_callbacks=matched)
+        self._pub_legacy = self.create_publisher(VehicleStates, TOPIC_LEGACY_STATES, STEP_QOS,
+                                                 event_callbacks=matched)
+        self._pub_cavs = self.create_publisher(VehicleStates, TOPIC_CAV_STATES, STEP_QOS, event_callbacks=matched)
+        self._pub_radar = self.create_publisher(RadarDetections, TOPIC_RADAR, STEP_QOS, event_callbacks=matched)
+        self._pub_step = self.create_publisher(StepInfo, TOPIC_STEP, STEP_QOS, event_callbacks=matched)
+        self._pub_status = self.create_publisher(RunStatus, TOPIC_RUN_STATUS, STEP_QOS, event_callbacks=matched)
         self._pub_scenario = self.create_publisher(ScenarioInfo, TOPIC_SCENARIO, LATCHED_QOS)
-        self.create_subscription(CavCommands, TOPIC_COMMANDS, self._on_commands, STEP_QOS)
+        self.create_subscription(CavCommands, TOPIC_COMMANDS, self._on_commands, STEP_QOS,
+                                 event_callbacks=SubscriptionEventCallbacks(matched=lambda _: self._try_start()))
         if scenario.bridge.human_vehicle:
             self.create_subscription(DriverInput, TOPIC_DRIVER_INPUT, self._on_driver_input, INPUT_QOS)
-        self._commands: list[Command] = []     # everything received for the current step
-        self._answered: set[str] = set()        # CAVs with a command for the current step
-        self._declared: list[tuple[str, str, int]] = []
-        self.orphans: set[str] = set()           # CAVs whose host missed a deadline; not waited for
-        self.gone_hosts: set[str] = set()        # hosts that missed a deadline and have not answered since
-        self._partitions: dict[str, tuple[int, int]] = {}  # fleet host -> (partition index, partition count)
-        self._deadline = 0.0
-        self._wall_start = time.monotonic()
-        has_cavs = any(d.is_cav for d in self.core.departures)
-        self._agent_hosts = self.get_parameter("agent_hosts").value if has_cavs else 0
-        self._observers = self.get_parameter("observers").value
-        self._recorder_window = self.get_parameter("recorder_window").value
-        self._recorded = -1                      # the last step the recorder holds whole
-        self._recorder_heard = 0.0               # when it last told us
-        self._recorder_wait: float | None = None  # since when the bridge waits for it, or None
-        self._recorder_lost = False
-        if self._observers:
+        if self.recorder is not None:
             self.create_subscription(UInt64, TOPIC_RECORDER_PROGRESS, self._on_recorder_progress, STEP_QOS)
-        self._startup_deadline = time.monotonic() + self.get_parameter("startup_timeout").value
-        self.started = False
+        self._commands: list[Command] = []     # everything received for the current step
+        self._declared: list[tuple[str, str, int]] = []
+        self._wall_start = time.monotonic()
         self._status_published: tuple[int, ...] | None = None  # the counts of the last /run_status sent
+        # the loop's events besides the messages: the step's deadline, a free run's next burst, a paced step
+        self._deadline_timer = self.create_timer(scenario.bridge.command_timeout, self._on_deadline)
+        self._deadline_timer.cancel()
+        self._continue = self.create_timer(0.0, self._on_continue)  # armed (reset) for the executor's next turn
+        self._continue.cancel()
+        self._pacing_timer = None
+        self._startup_timer = self.create_timer(STARTUP_RETRY_S, self._try_start)
         self._publish_scenario()
-        self._timer = self.create_timer(0.001, self._tick)
         self.get_logger().info(f"scenario ready: {len(self.core.departures)} vehicles, "
                                f"{sum(d.is_cav for d in self.core.departures)} CAVs; output in {self.output_dir}")
+        self._try_start()
+
+    def _string_list(self, name: str, default: list[str]) -> list[str]:
+        try:
+            return [v for v in self.get_parameter(name).value if v]
+        except ParameterUninitializedException:
+            return default
+
+    # -- startup ------------------------------------------------------------------------
+    def _try_start(self) -> None:
+        """Step 0 goes out once every expected reader of our step topics (the agent hosts and the observers) and
+        every expected /cav_commands writer is there by name and matched: a sample published before a reader is
+        matched is lost to it (fleets read /step, /cav_states, /radar, /run_status; a recorder every per-step
+        topic, counted from step 0)."""
+        if self.started or self.done:
+            return
+        everyone = [*self.hosts, *self.observers]
+        readers = ((self._pub_step, everyone), (self._pub_cavs, everyone), (self._pub_radar, everyone),
+                   (self._pub_status, everyone), (self._pub_legacy, self.observers),
+                   (self._pub_clock, self.observers))
+        ready = all(readers_ready(names, self._endpoint_names(self.get_subscriptions_info_by_topic, p.topic_name),
+                                  p.get_subscription_count()) for p, names in readers)
+        writers = self._endpoint_names(self.get_publishers_info_by_topic, TOPIC_COMMANDS)
+        ready = ready and set(self.hosts) <= set(writers)
+        decision = self._gate.decide(ready)
+        if decision is None:
+            return
+        if decision == "late":
+            self.get_logger().warning(f"not every agent host of {self.hosts} (nor observer of {self.observers}) "
+                                      f"appeared; starting anyway (their CAVs fall back to SUMO)")
+        self.started = True
+        self._startup_timer.cancel()
+        self._wall_start = time.monotonic()
+        self._publish_step()
+        self._step_when_ready()
+
+    def _endpoint_names(self, lookup, topic: str) -> list[str]:
+        own = self.get_name()
+        return [info.node_name for info in lookup(topic) if info.node_name != own]
 
     # -- lockstep -----------------------------------------------------------------------
     def _on_commands(self, msg: CavCommands) -> None:
@@ -125,21 +167,18 @@ class SumoBridgeNode(Node):
         commands, declared = commands_from(msg)
         if msg.step == current:
             self._declared.extend(declared)
-        # stale or foreign commands go to the core too, which rejects and counts them
+        # stale or foreign commands go to the scenario run too, which rejects and counts them
         self._commands.extend(commands)
         # only a valid command answers for its CAV: a bad one must not make the bridge stop waiting
-        self._answered.update(c.vehicle_id for c in commands if self.core.check(c) is None)
-        if msg.partition_count > 0:
-            self._partitions[msg.host] = (msg.partition_index, msg.partition_count)
-        if msg.host in self.gone_hosts:
-            self.gone_hosts.discard(msg.host)
+        back, returning = self.session.answer(msg.host, [c.vehicle_id for c in commands if self.core.check(c) is None],
+                                              [c.vehicle_id for c in commands],
+                                              (msg.partition_index, msg.partition_count)
+                                              if msg.partition_count > 0 else None)
+        if back:
             self.get_logger().info(f"step {current}: host {msg.host} answers again")
-        returning = self.orphans.intersection(c.vehicle_id for c in commands)
         if returning:
-            self.orphans -= returning
             self.get_logger().info(f"step {current}: commands for {sorted(returning)} again; waiting for them")
-        if self._complete() and self._paced():
-            self._advance()
+        self._step_when_ready()
 
     def _on_driver_input(self, msg: DriverInput) -> None:
         if msg.vehicle_id != self.core.human_vehicle or not math.isfinite(msg.acceleration) \
@@ -150,94 +189,63 @@ class SumoBridgeNode(Node):
         self.core.drive_human(DriverInputRecord(float(msg.acceleration), int(msg.lane_change)))
 
     def _on_recorder_progress(self, msg: UInt64) -> None:
-        self._recorded = max(self._recorded, msg.data)
-        self._recorder_heard = time.monotonic()
-        if self._complete() and self._paced():
+        self.recorder.progress(msg.data)
+        self._step_when_ready()
+
+    def _on_deadline(self) -> None:
+        """The step's command timeout: the missing CAVs become orphans (SUMO drives them) and the step goes on."""
+        if self.done or not self.started or self.session.complete() or not self.session.timed_out():
+            return
+        missing, gone = self.session.give_up()
+        self.get_logger().warning(f"step {self.core.current.step}: no command for {missing} within "
+                                  f"{self.scenario.bridge.command_timeout} s; host(s) {sorted(gone)} marked gone: "
+                                  f"SUMO drives their CAVs and new ones of their partition until a host "
+                                  f"answers for them")
+        self._step_when_ready()
+
+    def _step_when_ready(self) -> None:
+        """Advance while the step is complete (no CAV waited for: none active, or orphans only) and paced, at most
+        a burst of steps before the executor's next turn; a step waiting for commands, progress or the wall
+        clock comes back here on that event (a command batch, /recorder/progress, the deadline, a pacing timer)."""
+        for _ in range(FREE_RUN_BURST):
+            if self.done or not self.started or not self.session.complete() or not self._paced():
+                return
             self._advance()
+        self._continue.reset()
 
-    def _recorder_keeps_up(self) -> bool:
-        """Whether the next step is within ``recorder_window`` of what the recorder holds. A recorder that stays
-        silent for RECORDER_TIMEOUT_S while the bridge waits for it is given up (logged once; the run then
-        fails, as its metrics would be incomplete)."""
-        if not self._observers or self._recorder_lost:
-            return True
-        if self.core.current.step - self._recorded <= self._recorder_window:
-            self._recorder_wait = None
-            return True
-        now = time.monotonic()
-        if self._recorder_wait is None:
-            self._recorder_wait = now
-        if now - max(self._recorder_wait, self._recorder_heard) > RECORDER_TIMEOUT_S:
-            self._recorder_lost = True
-            self.get_logger().error(f"step {self.core.current.step}: the recorder is {self._recorder_window} steps "
-                                    f"behind and silent for {RECORDER_TIMEOUT_S:.0f} s; going on without it")
-        return False
-
-    def _complete(self) -> bool:
-        return all(v in self._answered or v in self.orphans for v in self.core.current.active_cavs)
+    def _on_continue(self) -> None:
+        self._continue.cancel()
+        self._step_when_ready()
 
     def _paced(self) -> bool:
         """Whether the next step may go now: the recorder keeps up and, in real time, the wall clock is there."""
-        if not self._recorder_keeps_up():
+        step = self.core.current.step
+        if self.recorder is not None and not self.recorder.keeps_up(step):
+            if self.recorder.lost:
+                self.get_logger().error(f"step {step}: the recorder is {self.recorder.window} steps behind and "
+                                        f"silent for {RECORDER_TIMEOUT_S:.0f} s; going on without it")
+                return True
+            self._pace_in(RECORDER_TIMEOUT_S)  # its progress comes back earlier, unless it went silent
             return False
         if not self.scenario.bridge.realtime:
             return True
-        return time.monotonic() - self._wall_start >= self.core.current.time
+        wait = self.core.current.time - (time.monotonic() - self._wall_start)
+        if wait > 0:
+            self._pace_in(wait)
+            return False
+        return True
 
-    def _start_when_agents_ready(self) -> None:
-        hosts = self._agent_hosts
-        # matched readers of our own writers, not just discovered nodes: a sample published before a
-        # reader is matched is lost to it (the fleets read /step, /cav_states and /radar; a recorder every
-        # per-step topic, and counts them from step 0)
-        observers = self._observers
-        readers = ((self._pub_step, hosts + observers), (self._pub_cavs, hosts + observers),
-                   (self._pub_radar, hosts + observers), (self._pub_status, hosts + observers),
-                   (self._pub_legacy, observers), (self._pub_clock, observers))
-        ready = self.count_publishers(TOPIC_COMMANDS) >= hosts and all(
-            publisher.get_subscription_count() >= count for publisher, count in readers)
-        if not ready and time.monotonic() < self._startup_deadline:
-            return
-        if not ready:
-            self.get_logger().warning(f"only {self.count_publishers(TOPIC_COMMANDS)} of {hosts} agent hosts "
-                                      f"appeared; starting anyway (their CAVs fall back to SUMO)")
-        self.started = True
-        self._wall_start = time.monotonic()
-        self._publish_step()
+    def _pace_in(self, seconds: float) -> None:
+        """Come back to the step in ``seconds`` (one pending timer at a time)."""
+        if self._pacing_timer is not None:
+            self.destroy_timer(self._pacing_timer)
 
-    def _tick(self) -> None:
-        if self.done:
-            return
-        if not self.started:
-            self._start_when_agents_ready()
-            return
-        if not self.core.current.active_cavs:
-            for _ in range(FREE_RUN_BURST):
-                if self.done or self.core.current.active_cavs or not self._paced():
-                    break
-                self._advance()
-            return
-        if self._complete():
-            if self._paced():
-                self._advance()
-        elif time.monotonic() >= self._deadline:
-            missing = [v for v in self.core.current.active_cavs if v not in self._answered and v not in self.orphans]
-            self.orphans.update(missing)
-            gone = {h for h in map(self._owner, missing) if h is not None} - self.gone_hosts
-            self.gone_hosts |= gone
-            self.get_logger().warning(f"step {self.core.current.step}: no command for {missing} within "
-                                      f"{self.scenario.bridge.command_timeout} s; host(s) {sorted(gone)} marked gone: "
-                                      f"SUMO drives their CAVs and new ones of their partition until a host "
-                                      f"answers for them")
-            self._advance()
+        def fire() -> None:
+            self.destroy_timer(self._pacing_timer)
+            self._pacing_timer = None
+            self._step_when_ready()
 
-    def _owner(self, vehicle_id: str) -> str | None:
-        """The host expected to command a CAV: the one that drove it last, else a fleet of its partition (a live
-        one first: a restarted fleet takes its partition back)."""
-        host = self.core.host_of(vehicle_id)
-        if host is not None:
-            return host
-        fleets = [h for h, (index, count) in self._partitions.items() if partition_of(vehicle_id, count) == index]
-        return next((h for h in fleets if h not in self.gone_hosts), fleets[0] if fleets else None)
+        self._pacing_timer = self.create_timer(seconds, fire)
 
     def _advance(self) -> None:
         outcome = self.core.advance(self._commands, self._declared)
@@ -245,16 +253,18 @@ class SumoBridgeNode(Node):
             vehicle_id, reason = outcome.rejected[0]
             self.get_logger().warning(f"step {self.core.current.step - 1}: rejected {len(outcome.rejected)} "
                                       f"command(s), e.g. for {vehicle_id}: {reason}", throttle_duration_sec=1.0)
-        self._commands, self._answered, self._declared = [], set(), []
-        self.orphans.intersection_update(self.core.current.active_cavs)
-        if self.gone_hosts:  # a gone host's new CAVs are not waited for: a dead host costs one timeout in all
-            self.orphans.update(v for v in self.core.current.entered if self._owner(v) in self.gone_hosts)
+        self._commands, self._declared = [], []
         self._publish_step()  # the final step's states too: recorders see the run to its end
         if self.core.finished:
             self._finish()
 
     def _publish_step(self) -> None:
         data = self.core.current
+        self.session.begin_step(data.active_cavs, data.entered)
+        if data.active_cavs:
+            self._deadline_timer.reset()
+        else:
+            self._deadline_timer.cancel()
         # topics only observers read (a recorder, a viewer, use_sim_time nodes) are built when one is matched:
         # on a volatile topic a sample nobody is matched to read is lost anyway
         if self._pub_clock.get_subscription_count():
@@ -267,17 +277,16 @@ class SumoBridgeNode(Node):
         self.metrics.observe_data(data)  # after the agents' inputs are out: in their time, not the lockstep's
         status = self._status(finished=False)
         counts = status_counts(status)
-        if counts != self._status_published:  # a status topic says what changed, not every tick
+        if counts != self._status_published:  # a status topic says what changed, not every step
             self._pub_status.publish(status)
             self._status_published = counts
-        self._deadline = time.monotonic() + self.scenario.bridge.command_timeout
 
     def _status(self, finished: bool) -> RunStatus:
         c = self.core.counters
         data = self.core.current
         msg = RunStatus(step=data.step, vehicles_in_network=len(data.ids),
                         cavs_controlled=int(data.controlled.sum()), collisions=c.collisions,
-                        fallback_steps=c.fallback_steps, orphaned_cavs=len(self.orphans),
+                        fallback_steps=c.fallback_steps, orphaned_cavs=len(self.session.orphans),
                         rejected_commands=c.rejected_commands,
                         clamped_commands=c.clamped_commands, finished=finished)
         msg.header.stamp = stamp(data.time)
@@ -294,7 +303,7 @@ class SumoBridgeNode(Node):
 
     def _finish(self) -> None:
         self.done = True
-        self._timer.cancel()
+        self._deadline_timer.cancel()
         self.core.close()
         self._pub_status.publish(self._status(finished=True))
         # the last status ends the fleets and the recorder: make sure it reached them before we exit
@@ -304,7 +313,10 @@ class SumoBridgeNode(Node):
         summary = {"steps": self.core.current.step, "sim_time_s": self.core.current.time,
                    "truncated": self.core.truncated, **vars(self.core.counters)}
         (self.output_dir / "bridge_summary.json").write_text(json.dumps(summary, indent=2) + "\n")
-        self.metrics.write(self.output_dir, MovesModel.load())
+        (self.output_dir / VEHICLES_FILE).write_text(json.dumps(
+            {"ramp": sorted(d.vehicle_id for d in self.core.departures if self.core.is_ramp_vehicle(d.vehicle_id))})
+            + "\n")
+        self.metrics.write(self.output_dir, FuelModel.load())
         self.get_logger().info(f"run finished at t = {self.core.current.time:.2f} s: {summary}")
 
     def destroy_node(self) -> None:
@@ -315,25 +327,6 @@ class SumoBridgeNode(Node):
 
 def main(args: list[str] | None = None) -> None:
     """Entry point of the ``sumo_bridge`` executable."""
-    argv = sys.argv if args is None else args
-    parser = argparse.ArgumentParser(
-        prog="sumo_bridge", description="Run one scenario in SUMO, in lockstep with the CAV agents over DDS. "
-        "Parameters: scenario.* (see docs/scenario.md) and output_dir, set with --ros-args -p or --params-file.")
-    parser.parse_args(remove_ros_args(argv)[1:])
-    rclpy.init(args=argv)
-    try:
-        node = SumoBridgeNode()
-    except (ValueError, InvalidParameterValueException) as error:
-        print(f"sumo_bridge: {error}", file=sys.stderr)
-        rclpy.try_shutdown()
-        sys.exit(2)
-    executor = EventsExecutor()
-    executor.add_node(node)
-    try:
-        while rclpy.ok() and not node.done:
-            executor.spin_once(timeout_sec=0.1)
-    except (KeyboardInterrupt, ExternalShutdownException):
-        pass
-    finally:
-        node.destroy_node()
-        rclpy.try_shutdown()
+    run_node(args, "sumo_bridge", "Run one scenario in SUMO, in lockstep with the CAV agents over DDS. Parameters: "
+             "scenario.* (see docs/scenario.md) and output_dir, set with --ros-args -p or --params-file.",
+             SumoBridgeNode)

@@ -15,8 +15,6 @@ from dataclasses import dataclass
 from functools import cached_property
 from pathlib import Path
 
-import sumolib
-
 from rampgame_wire.enums import LANE_RAMP
 
 
@@ -91,6 +89,8 @@ def build_frame(net_file: Path, routes: Routes) -> MergeFrame:
     """Read the net and compute the frame of ``routes``; ``ValueError`` if they do not fit it."""
     if not Path(net_file).is_file():
         raise ValueError(f"network file {net_file} does not exist")
+    import sumolib  # here, not at the top: what only reads a run's records (rampgame analyze) needs no SUMO
+
     try:
         net = sumolib.net.readNet(str(net_file))
     except (OSError, xml.sax.SAXException, KeyError, AttributeError, ValueError) as error:

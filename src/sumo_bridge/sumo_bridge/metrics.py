@@ -22,15 +22,16 @@ from pathlib import Path
 import numpy as np
 
 from rampgame_wire.enums import LANE_RAMP, Origin
+from rampgame_wire.records import StepData
 
-from sumo_bridge.core import StepData
-from rampgame_moves import METERS_PER_MILE, MovesModel
+from rampgame_fuel import METERS_PER_MILE, FuelModel
 
 CLASSES = {Origin.MAINLINE: "mainline", Origin.RAMP: "ramp"}
 STOP_SPEED = 0.1  # m/s
 TTC_LOW = 1.5     # s, counted as a low-TTC vehicle-step
 COLLECTED_FILE = "collected_metrics.json"
 TRAJECTORIES_FILE = "trajectories.npz"
+VEHICLES_FILE = "vehicles.json"  # the ramp vehicles of a graph run, for the classes of SUMO's tripinfo
 ZONE_END_REACH = 10.0  # m: an unmerged ramp vehicle this close to the end of the merging zone is "at the end"
 
 
@@ -151,7 +152,7 @@ class MetricsCollector:
                             vehicle=data[:, 0].astype(np.int32), time=data[:, 1], s=data[:, 2],
                             lane=data[:, 3].astype(np.int8), speed=data[:, 4])
 
-    def result(self, moves: MovesModel) -> dict[str, dict[str, float]]:
+    def result(self, moves: FuelModel) -> dict[str, dict[str, float]]:
         """Per-class speed, fuel, travel time and stops (the metrics.json class sections)."""
         out: dict[str, dict[str, float]] = {}
         traces = self.traces
@@ -181,7 +182,7 @@ class MetricsCollector:
                          "cav_max_zone_end_wait_s": self.cav_max_zone_end_wait_steps * self.step_length}
         return out
 
-    def write(self, folder: Path, moves: MovesModel) -> None:
+    def write(self, folder: Path, moves: FuelModel) -> None:
         """The run's collected metrics (``COLLECTED_FILE``) and its 1 Hz trajectories into ``folder``."""
         (folder / COLLECTED_FILE).write_text(json.dumps(self.result(moves)) + "\n")
         self.write_trajectories(folder / TRAJECTORIES_FILE)

@@ -20,9 +20,6 @@ import subprocess
 from dataclasses import dataclass
 from pathlib import Path
 
-import sumo
-
-from sumo_bridge.simulation import sumo_version
 
 RAMP_EDGE = "ramp_in"
 MAINLINE_IN_EDGE = "mainline_in"
@@ -111,7 +108,10 @@ def plain_xml(geometry: NetworkGeometry) -> dict[str, str]:
 
 
 def netconvert_path() -> Path:
-    """Path of the netconvert binary shipped by the pinned eclipse-sumo wheel."""
+    """Path of the netconvert binary shipped by the pinned eclipse-sumo wheel (imported here: the geometry
+    alone, a scenario's configuration, needs no SUMO)."""
+    import sumo
+
     return Path(sumo.SUMO_HOME) / "bin" / "netconvert"
 
 
@@ -146,6 +146,8 @@ def build_network(geometry: NetworkGeometry, out_dir: Path) -> Path:
     if result.returncode != 0:
         raise RuntimeError(f"netconvert failed ({result.returncode}): {result.stderr.strip()}")
     # netconvert's header names the date and the input paths; replace it with a stable one
+    from sumo_bridge.simulation import sumo_version
+
     text = _GENERATED_HEADER.sub(f"<!-- rampgame merge network {digest}, netconvert {sumo_version()} -->",
                                  tmp_file.read_text(), count=1)
     net_file.write_text(text)

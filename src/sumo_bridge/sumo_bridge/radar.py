@@ -17,6 +17,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from rampgame_wire.enums import Sensor
+from rampgame_wire.records import RadarReturns
 
 
 @dataclass(frozen=True)
@@ -44,18 +45,6 @@ class RadarConfig:
             raise ValueError("radar noise standard deviations must be >= 0")
         if not 0.0 <= self.detection_probability <= 1.0:
             raise ValueError(f"radar.detection_probability must lie in [0, 1], got {self.detection_probability}")
-
-
-@dataclass(frozen=True)
-class RadarReturns:
-    """Every CAV's detections of one step, as parallel arrays (RadarDetections.msg layout)."""
-
-    first: np.ndarray       # per CAV: index of its first detection
-    count: np.ndarray       # per CAV: number of detections
-    target: np.ndarray      # per detection: index of the detected vehicle in the step's arrays
-    sensor: np.ndarray      # per detection: Sensor.FRONT or Sensor.REAR
-    distance: np.ndarray    # m, noisy
-    range_rate: np.ndarray  # m/s, noisy
 
 
 class Radar:

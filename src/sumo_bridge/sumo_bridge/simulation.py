@@ -12,7 +12,7 @@ strategic lane change (MSLCM_LC2013 ``informFollower`` / ``informLeader``, and t
 ``lastBlocked`` vehicle that followers slow down for); a vehicle with lane-change mode 0 never
 announces. While a controlled vehicle signals, its mode keeps SUMO's strategic wish (bits 0-1 =
 1) and nothing else. SUMO would also *execute* that wish once its own gap test passes, so the
-owner switches the signal on only while that test cannot pass (see ``BridgeCore._signal``).
+owner switches the signal on only while that test cannot pass (see ``ScenarioRun._signal``).
 """
 
 from __future__ import annotations

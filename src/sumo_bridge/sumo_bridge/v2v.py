@@ -12,19 +12,10 @@ from __future__ import annotations
 import hashlib
 import math
 from collections import defaultdict
-from dataclasses import dataclass
+
+from rampgame_wire.records import Delivery
 
 from sumo_bridge.scenario import V2VChannelConfig
-
-
-@dataclass(frozen=True, slots=True, order=True)
-class Delivery:
-    """A V2V message due to its recipient (sorted by recipient, sender, kind, sent step)."""
-
-    recipient: str
-    sender: str
-    kind: int
-    sent_step: int
 
 
 def loss_draw(seed: int, sender: str, recipient: str, kind: int, step: int) -> float:

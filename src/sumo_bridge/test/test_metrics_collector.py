@@ -9,12 +9,11 @@ import math
 import numpy as np
 import pytest
 
-from rampgame_moves import METERS_PER_MILE, MovesModel
-from sumo_bridge.core import StepData
+from rampgame_fuel import METERS_PER_MILE, FuelModel
+from rampgame_wire.records import RadarReturns, StepData
 from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, MetricsCollector, tripinfo_summary
-from sumo_bridge.radar import RadarReturns
 
-MOVES = MovesModel.load()
+MOVES = FuelModel.load()
 DT = 0.02
 
 

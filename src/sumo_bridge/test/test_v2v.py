@@ -6,8 +6,9 @@ import itertools
 
 import pytest
 
+from rampgame_wire.records import Delivery
 from sumo_bridge.scenario import V2VChannelConfig
-from sumo_bridge.v2v import Delivery, V2VChannel, loss_draw
+from sumo_bridge.v2v import V2VChannel, loss_draw
 
 CAVS = {"a", "b", "c"}
 

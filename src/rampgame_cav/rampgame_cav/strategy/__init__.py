@@ -9,7 +9,7 @@ from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.interface import MergingStrategy
 from rampgame_cav.strategy.model import (Decision, Detection, EgoState, GameRecord, Geometry, Observation,
                                          OutgoingV2V, V2VMessage)
-from rampgame_cav.strategy.pipeline import GameTheoryStrategy
+from rampgame_cav.strategy.game_theory import GameTheoryStrategy
 from rampgame_cav.strategy.registry import strategy_factory
 from rampgame_wire.enums import LANE_RAMP, GameType, Origin, Role, V2VKind
 

@@ -1,7 +1,7 @@
 """Deciding every CAV a host holds in one call: numpy over the CAVs, the game code only where games are.
 
 :class:`GameTheoryBatch` gives each CAV exactly the decision its own
-:class:`~rampgame_cav.strategy.pipeline.GameTheoryStrategy` would (tests/test_batch.py
+:class:`~rampgame_cav.strategy.game_theory.GameTheoryStrategy` would (tests/test_batch.py
 replays full runs both ways), from its own radar returns and its own delivered V2V only:
 the agents stay decentralised, they are merely computed together. Per step it
 
@@ -32,7 +32,7 @@ from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.conflict import stays_clear
 from rampgame_cav.strategy.consensus import stop_before_acceleration
 from rampgame_cav.strategy.model import Decision, Detection, EgoState, Geometry, Observation, V2VMessage
-from rampgame_cav.strategy.pipeline import GameTheoryStrategy, free_road_decision
+from rampgame_cav.strategy.game_theory import GameTheoryStrategy, free_road_decision
 from rampgame_wire.enums import LANE_RAMP, Origin, V2VKind
 
 if TYPE_CHECKING:

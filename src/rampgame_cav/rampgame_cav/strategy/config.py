@@ -22,7 +22,7 @@ COMPETITOR_MODELS = ("constant_speed", "complementary")
 
 @dataclass(frozen=True)
 class StrategyConfig:
-    """Parameters of :class:`~rampgame_cav.strategy.pipeline.GameTheoryStrategy` (SI units)."""
+    """Parameters of :class:`~rampgame_cav.strategy.game_theory.GameTheoryStrategy` (SI units)."""
 
     # vehicle limits and targets (Table 3)
     desired_speed: float = 20.0          # m/s

@@ -14,7 +14,7 @@ import math
 from functools import lru_cache
 
 import numpy as np
-from rampgame_moves import MovesModel
+from rampgame_fuel import FuelModel
 
 from rampgame_cav.strategy.config import StrategyConfig
 
@@ -70,12 +70,12 @@ def mobility(config: StrategyConfig, speed_now: float, speed_after: float) -> fl
 
 
 @lru_cache(maxsize=1)
-def passenger_car() -> MovesModel:
+def passenger_car() -> FuelModel:
     """The MOVES passenger car (source type 21), the vehicle the run metrics price every trip as."""
-    return MovesModel.load()
+    return FuelModel.load()
 
 
-def predicted_fuel(model: MovesModel, speed: float, acceleration: float, horizon: float) -> float:
+def predicted_fuel(model: FuelModel, speed: float, acceleration: float, horizon: float) -> float:
     """Fuel (g) over ``horizon`` s from ``speed`` at constant ``acceleration`` (standing still once stopped):
     the trapezoid rule on the MOVES rate at ECO_SAMPLES evenly spaced instants."""
     t = np.linspace(0.0, horizon, ECO_SAMPLES)

@@ -21,7 +21,7 @@ from __future__ import annotations
 from rampgame_cav.strategy.conflict import find_conflicts, is_game_pair, plays_merging_games
 from rampgame_cav.strategy.consensus import clamp_acceleration, consensus_acceleration
 from rampgame_cav.strategy.model import Decision, Detection, EgoState, Geometry, Observation
-from rampgame_cav.strategy.pipeline import GameTheoryStrategy
+from rampgame_cav.strategy.game_theory import GameTheoryStrategy
 from rampgame_wire.enums import Role
 
 

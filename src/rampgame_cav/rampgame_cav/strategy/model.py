@@ -17,6 +17,7 @@ import math
 from dataclasses import dataclass, field
 
 from rampgame_wire.enums import GameType, Origin, Role, V2VKind
+from rampgame_wire.records import V2VMessage
 
 
 def _not_finite(owner: str, **values: float) -> ValueError:
@@ -64,40 +65,6 @@ class Detection:
             raise _not_finite("detection", distance=self.distance, range_rate=self.range_rate, length=self.length)
         if self.length <= 0:
             raise ValueError(f"detection.length must be > 0, got {self.length}")
-
-
-@dataclass(slots=True)
-class V2VMessage:
-    """A V2V message (invitation or response) as delivered to its recipient."""
-
-    kind: V2VKind
-    sender: str
-    recipient: str
-    sent_step: int
-    s: float
-    speed: float
-    acceleration: float
-    length: float
-    origin: Origin
-    lane: int
-    cost_lead: float    # sender's cost of leading the recipient; NaN when it has none
-    cost_follow: float  # sender's cost of following the recipient; NaN when it has none
-
-    def __post_init__(self) -> None:
-        if not (_isfinite(self.s) and _isfinite(self.speed) and _isfinite(self.acceleration)
-                and _isfinite(self.length)):
-            raise _not_finite("v2v", s=self.s, speed=self.speed, acceleration=self.acceleration, length=self.length)
-        for name in ("cost_lead", "cost_follow"):
-            value = getattr(self, name)
-            if math.isinf(value) or (not math.isnan(value) and value < 0):
-                raise ValueError(f"v2v.{name} must be a cost >= 0 or NaN, got {value}")
-        if self.sent_step < 0:
-            raise ValueError(f"v2v.sent_step must be >= 0, got {self.sent_step}")
-
-    @property
-    def has_costs(self) -> bool:
-        """Whether the sender shared both of its costs for the pair's game."""
-        return not (math.isnan(self.cost_lead) or math.isnan(self.cost_follow))
 
 
 @dataclass(frozen=True)

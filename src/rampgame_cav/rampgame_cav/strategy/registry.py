@@ -14,7 +14,7 @@ import importlib
 from rampgame_cav.strategy.fifo import FifoStrategy
 from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.interface import StrategyFactory
-from rampgame_cav.strategy.pipeline import GameTheoryStrategy
+from rampgame_cav.strategy.game_theory import GameTheoryStrategy
 
 BUILTIN_STRATEGIES: dict[str, StrategyFactory] = {GameTheoryStrategy.name: GameTheoryStrategy,
                                                   FifoStrategy.name: FifoStrategy}

@@ -14,7 +14,7 @@ from collections import deque
 from rampgame_msgs.msg import GameDecisions, RunStatus
 from rclpy.node import Node
 
-from rampgame_bringup.node_main import run_node
+from rampgame_wire.node_main import run_node
 from rampgame_wire import protocol as p
 
 WINDOW_S = 5.0  # s of wall time over which the rates are measured

@@ -1,14 +1,15 @@
 """Fuel the way the paper's group measures it: MOVESTAR (US EPA MOVES operating modes), for traces and for states.
 
-Rates and road-load coefficients: MOVESTAR (Wang, Wu, Scora, arXiv:2008.04986), shipped in
-``share/rampgame_moves/data``. Method, as MOVESTAR's MATLAB v1.1 code computes it (``MOVESTAR.m``,
-``Spd2Acc.m``, ``OMCal.m``, ``EmsRateCal.m``): a 1 Hz speed trace, its acceleration by central
-difference with 0 at the first and the last second, scaled tractive power, an operating mode per
-second (braking: this second at or below -2 mph/s, or each of the two previous seconds below
--1 mph/s), that mode's CO2 rate, fuel from the carbon balance of gasoline, and g/mile over the
-distance of the 1 Hz samples (:meth:`MovesModel.fuel_grams`, :meth:`MovesModel.fuel_g_per_mile`: the
-run metrics). A state of known speed and acceleration (:meth:`MovesModel.fuel_rate`: the game's eco
-term) has no history, so only the instantaneous braking rule applies to it.
+Rates and road-load coefficients: MOVESTAR (Wang, Wu, Scora, arXiv:2008.04986), shipped as this
+package's data (``rampgame_fuel/data``, read with ``importlib.resources``). Method, as MOVESTAR's
+MATLAB v1.1 code computes it (``MOVESTAR.m``, ``Spd2Acc.m``, ``OMCal.m``, ``EmsRateCal.m``): a 1 Hz
+speed trace, its acceleration by central difference with 0 at the first and the last second, scaled
+tractive power, an operating mode per second (braking: this second at or below -2 mph/s, or each of
+the two previous seconds below -1 mph/s), that mode's CO2 rate, fuel from the carbon balance of
+gasoline, and g/mile over the distance of the 1 Hz samples (:meth:`FuelModel.fuel_grams`,
+:meth:`FuelModel.fuel_g_per_mile`: the run metrics). A state of known speed and acceleration
+(:meth:`FuelModel.fuel_rate`: the game's eco term) has no history, so only the instantaneous braking
+rule applies to it.
 """
 
 from __future__ import annotations
@@ -17,10 +18,10 @@ import csv
 import math
 from collections.abc import Iterable
 from dataclasses import dataclass
-from pathlib import Path
+from importlib.resources import files
+from importlib.resources.abc import Traversable
 
 import numpy as np
-from ament_index_python.packages import get_package_share_directory
 
 MPS_TO_MPH = 2.23693629    # OMCal.m's c1: m/s to mph and m/s^2 to mph/s (3600 / 1609.344 to 9e-10)
 METERS_PER_MILE = 1609.34  # MOVESTAR.m's c1 (the international mile is 1609.344 m: 2.5 ppm)
@@ -30,9 +31,9 @@ BRAKING_MPHPS = -2.0        # mph/s: braking in this second (OMCal.m)
 BRAKING_HISTORY_MPHPS = -1.0  # mph/s: braking after two previous seconds below it (OMCal.m)
 
 
-def data_dir() -> Path:
-    """Folder of the installed MOVES CSV files."""
-    return Path(get_package_share_directory("rampgame_moves")) / "data"
+def data_dir() -> Traversable:
+    """The folder of the shipped MOVES tables (this package's data)."""
+    return files("rampgame_fuel") / "data"
 
 
 def movestar_acceleration(speed: np.ndarray) -> np.ndarray:
@@ -44,7 +45,7 @@ def movestar_acceleration(speed: np.ndarray) -> np.ndarray:
 
 
 @dataclass(frozen=True)
-class MovesModel:
+class FuelModel:
     """Operating-mode CO2 rates (g/h) and road-load coefficients of one source type."""
 
     co2_g_per_h: dict[int, float]
@@ -55,14 +56,14 @@ class MovesModel:
     fixed_mass: float
 
     @classmethod
-    def load(cls, source_type: int = PASSENGER_CAR, folder: Path | None = None) -> "MovesModel":
+    def load(cls, source_type: int = PASSENGER_CAR, folder: Traversable | None = None) -> "FuelModel":
         """Read the shipped tables (passenger car by default)."""
         folder = folder or data_dir()
         rates_file = "opmode_rates_light_duty_vehicle.csv" if source_type == PASSENGER_CAR \
             else "opmode_rates_light_duty_truck.csv"
-        with open(folder / rates_file, newline="") as f:
+        with (folder / rates_file).open(newline="") as f:
             rates = {int(row["opmode"]): float(row["co2_g_per_h"]) for row in csv.DictReader(f)}
-        with open(folder / "road_load_coefficients.csv", newline="") as f:
+        with (folder / "road_load_coefficients.csv").open(newline="") as f:
             row = next(r for r in csv.DictReader(f) if int(r["Source TypeID"]) == source_type)
         return cls(rates, float(row["A"]), float(row["B"]), float(row["C"]), float(row["M"]), float(row["f"]))
 

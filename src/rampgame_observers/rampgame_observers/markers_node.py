@@ -14,8 +14,8 @@ from rcl_interfaces.msg import IntegerRange, ParameterDescriptor
 from rclpy.node import Node
 from visualization_msgs.msg import MarkerArray
 
-from rampgame_bringup.markers import VehicleView, game_markers
-from rampgame_bringup.node_main import run_node
+from rampgame_observers.markers import VehicleView, game_markers
+from rampgame_wire.node_main import run_node
 from rampgame_wire import protocol as p
 from rampgame_wire.conversions import StatePairs
 

@@ -1,8 +1,6 @@
-from glob import glob
-
 from setuptools import find_packages, setup
 
-package_name = "rampgame_moves"
+package_name = "rampgame_observers"
 
 setup(
     name=package_name,
@@ -11,13 +9,19 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
-        ("share/" + package_name + "/data", glob("data/*")),
     ],
     install_requires=["setuptools"],
-    tests_require=["pytest"],
     zip_safe=True,
     maintainer="rampgame developers",
     maintainer_email="dev@rampgame.invalid",
-    description="US EPA MOVES operating-mode fuel rates (MOVESTAR tables): run metrics and the game's eco term.",
+    description="The observer nodes of rampgame: bag recorder, game markers, dashboard, teleop.",
     license="Apache-2.0",
+    entry_points={
+        "console_scripts": [
+            "run_recorder = rampgame_observers.recorder_node:main",
+            "teleop = rampgame_observers.teleop_node:main",
+            "game_markers = rampgame_observers.markers_node:main",
+            "run_dashboard = rampgame_observers.dashboard:main",
+        ],
+    },
 )

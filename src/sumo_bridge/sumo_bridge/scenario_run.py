@@ -1,8 +1,8 @@
-"""The bridge's logic without ROS: one scenario in SUMO, stepped in lockstep with the CAVs.
+"""One scenario run without ROS: SUMO, the radar and the V2V channel, stepped in lockstep with the CAVs.
 
-:class:`BridgeCore` owns the simulation. Each step ``k`` it exposes :class:`StepData` (the
+:class:`ScenarioRun` owns the simulation. Each step ``k`` it exposes :class:`StepData` (the
 ground truth of every vehicle, the radar returns of every CAV, the V2V messages due at k)
-and takes the CAVs' commands for step k in :meth:`BridgeCore.advance`: valid commands are
+and takes the CAVs' commands for step k in :meth:`ScenarioRun.advance`: valid commands are
 applied for exactly the next step, a CAV without one is handed to SUMO's driver model for
 that step, bad ones are rejected and counted. The ``sumo_bridge`` node publishes StepData
 over DDS; the direct runner hands it to the agents in-process. Both drive this same class.
@@ -14,21 +14,20 @@ import dataclasses
 import logging
 import math
 from dataclasses import dataclass, field
-from functools import cached_property
 from pathlib import Path
 
 import numpy as np
 
 from rampgame_wire.enums import FALLBACK_RGBA, ROLE_RGBA, Origin, Role, rgba_255
-from rampgame_wire.records import Command
+from rampgame_wire.records import Command, Delivery, StepData
 
 from sumo_bridge.demand import CAV_TYPE, Departure, departures, routes_xml, with_human_driver
 from sumo_bridge.frame import MergeFrame, build_frame
 from sumo_bridge.network import build_network
-from sumo_bridge.radar import Radar, RadarReturns
+from sumo_bridge.radar import Radar
 from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.simulation import SumoOptions, SumoSimulation, VehicleSample
-from sumo_bridge.v2v import Delivery, V2VChannel
+from sumo_bridge.v2v import V2VChannel
 
 LOG = logging.getLogger("sumo_bridge")
 ROLE_COLORS = {role: rgba_255(rgba) for role, rgba in ROLE_RGBA.items()}  # sumo-gui 0-255, as the markers
@@ -68,45 +67,15 @@ class RunCounters:
     speed_mismatches: int = 0       # commanded vehicle-steps whose end speed differs from the command
 
 
-@dataclass(frozen=True)
-class StepData:
-    """The state of step ``step`` as parallel arrays (index i of each array: vehicle ``ids[i]``)."""
-
-    step: int
-    time: float
-    ids: tuple[str, ...]
-    origin: np.ndarray        # uint8, VehicleStates.ORIGIN_*
-    lane: np.ndarray          # int8, logical lane
-    s: np.ndarray             # m, merge frame
-    speed: np.ndarray
-    acceleration: np.ndarray
-    length: np.ndarray
-    x: np.ndarray
-    y: np.ndarray
-    heading: np.ndarray       # rad, counter-clockwise from +x
-    is_cav: np.ndarray        # bool
-    controlled: np.ndarray    # bool: driven by an agent's command in the step that led here
-    radar: RadarReturns       # indices into these arrays; one block per entry of active_cavs
-    active_cavs: tuple[str, ...]
-    entered: tuple[str, ...]
-    left: tuple[str, ...]
-    deliveries: tuple[Delivery, ...] = ()
-
-    @cached_property
-    def index(self) -> dict[str, int]:
-        """Vehicle id -> array index (built once per step, read by the bridge and the agents)."""
-        return {vid: i for i, vid in enumerate(self.ids)}
-
-
 @dataclass
-class StepOutcome:
-    """What :meth:`BridgeCore.advance` did with one step's commands."""
+class AppliedCommands:
+    """What :meth:`ScenarioRun.advance` did with one step's commands."""
 
     missing: list[str] = field(default_factory=list)
     rejected: list[tuple[str, str]] = field(default_factory=list)  # (vehicle id, reason)
 
 
-class BridgeCore:
+class ScenarioRun:
     """One scenario run: SUMO, the radar and the V2V channel, advanced step by step."""
 
     def __init__(self, scenario: ScenarioConfig, work_dir: Path, demand: list[Departure] | None = None) -> None:
@@ -173,9 +142,9 @@ class BridgeCore:
             return f"CAV {command.vehicle_id!r} is driven by host {holder!r}, not {command.host!r}"
         return None
 
-    def advance(self, commands: list[Command], declared_v2v: list[tuple[str, str, int]] = ()) -> StepOutcome:
+    def advance(self, commands: list[Command], declared_v2v: list[tuple[str, str, int]] = ()) -> AppliedCommands:
         """Apply step k's commands and V2V declarations, step SUMO once, and expose step k+1."""
-        outcome = StepOutcome()
+        outcome = AppliedCommands()
         accepted: dict[str, Command] = {}
         for command in commands:
             reason = self.check(command)

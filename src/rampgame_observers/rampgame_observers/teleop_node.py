@@ -1,4 +1,4 @@
-"""The ``teleop`` node: a person drives one vehicle from the terminal (keys in rampgame_bringup.driving).
+"""The ``teleop`` node: a person drives one vehicle from the terminal (keys in rampgame_observers.keyboard).
 
 Publishes DriverInput on /driver_input at every key press (and, after the first key, once a
 second, so that the held input survives a lost message; before the first key SUMO drives) and shows the
@@ -18,8 +18,8 @@ import tty
 from rampgame_msgs.msg import DriverInput, RunStatus, VehicleStates
 from rclpy.node import Node
 
-from rampgame_bringup.driving import HELP, Pedals, split_keys
-from rampgame_bringup.node_main import run_node
+from rampgame_observers.keyboard import HELP, Pedals, split_keys
+from rampgame_wire.node_main import run_node
 from rampgame_wire.enums import LANE_RAMP
 from rampgame_wire.protocol import INPUT_QOS, STEP_QOS, TOPIC_DRIVER_INPUT, TOPIC_LEGACY_STATES, TOPIC_RUN_STATUS
 

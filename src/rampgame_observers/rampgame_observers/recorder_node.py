@@ -25,8 +25,8 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import UInt64
 from visualization_msgs.msg import MarkerArray
 
-from rampgame_bringup.bag import BagWriter
-from rampgame_bringup.node_main import run_node
+from rampgame_observers.bag import BagWriter
+from rampgame_wire.node_main import run_node
 from rampgame_wire import protocol as p
 
 RECORDED = {

@@ -5,10 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rampgame_moves import FUEL_PER_CO2, METERS_PER_MILE, MPS_TO_MPH, MovesModel
-from rampgame_moves.model import data_dir, movestar_acceleration
+from rampgame_fuel import FUEL_PER_CO2, METERS_PER_MILE, MPS_TO_MPH, FuelModel
+from rampgame_fuel.movestar import data_dir, movestar_acceleration
 
-MOVES = MovesModel.load()
+MOVES = FuelModel.load()
 
 # MOVESTAR's shipped example (MOVESTAR_MATLAB_v1.1/test.csv, ziranw/MOVESTAR-Fuel-and-Emission-Model): a 30 s,
 # 1 Hz speed trace in m/s, and what `MOVESTAR(1, "test.csv")` wrote for it (test.csv_ER.csv, test.csv_EF.csv,
@@ -139,7 +139,7 @@ def test_the_speed_edges_at_1_25_and_50_mph(mph, mode):
 
 def test_the_shipped_tables_are_movestars_car_and_truck():
     # MOVESTAR.m's road-load coefficients and EmsRateCal.m's CO2 rates (g/h), typed here from its MATLAB code
-    car, truck = MovesModel.load(), MovesModel.load(31)
+    car, truck = FuelModel.load(), FuelModel.load(31)
     assert (car.a, car.b, car.c, car.mass, car.fixed_mass) == (0.156461, 0.002002, 0.000493, 1.4788, 1.4788)
     assert (truck.a, truck.b, truck.c, truck.mass, truck.fixed_mass) == (0.22112, 0.002838, 0.000698, 1.86686,
                                                                          1.86686)
@@ -148,7 +148,7 @@ def test_the_shipped_tables_are_movestars_car_and_truck():
     assert (car.co2_g_per_h[0], car.co2_g_per_h[23], car.co2_g_per_h[40]) == (3441.528367, 9442.477968, 44877.45478)
     assert (truck.co2_g_per_h[1], truck.co2_g_per_h[23], truck.co2_g_per_h[30]) == (4053.963236, 11624.58713,
                                                                                     57416.79174)
-    assert MovesModel.load(folder=data_dir()) == car and (data_dir() / "road_load_coefficients.csv").is_file()
+    assert FuelModel.load(folder=data_dir()) == car and (data_dir() / "road_load_coefficients.csv").is_file()
     assert MPS_TO_MPH == 2.23693629 and FUEL_PER_CO2 == pytest.approx(12 / 44 * 13.78 / 12)
 
 
