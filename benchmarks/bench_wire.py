@@ -1,14 +1,16 @@
-"""What the DDS graph's per-step messages cost, against direct mode's whole step.
+"""What the DDS graph's per-step messages cost, typed (rclpy's conversion) against the CDR codec.
 
 Runs a direct-mode scenario (default: 3400 veh/h, 100 % CAVs, seed 1, 120 s of demand), keeps
 every 10th step's data and commands, then sends those steps' messages through rclpy in this one
 process, one publisher and one subscriber per topic on one EventsExecutor, in the lockstep's order
 as in the composed graph: /cav_states, /radar and /step from the bridge, then /cav_commands back.
-It prints the time per step to build each message (rampgame_wire.conversions) and to publish it
-(rclpy's conversion and serialisation), the time for each side's messages to be taken (delivery,
-deserialisation, conversion), and their sum against direct mode's time per step in the same run.
-That sum is the least the composed graph adds to direct mode with rclpy's transport (rclpy has no
-intra-process path), before its executor's other dispatch and the nodes' own bookkeeping.
+Each message goes both ways in this one invocation: as a typed message (built field by field,
+converted and serialised by rclpy on publish, deserialised and converted on take) and as the graph
+sends it, CDR bytes from rampgame_wire.cdr (encoded from the arrays, published raw, taken raw and
+decoded into arrays). It prints, per step, the time to build each message, to publish it and for
+each side's messages to be taken, both ways, and their sums against direct mode's time per step in
+the same run: the least the composed graph adds to direct mode, before its executor's other
+dispatch and the nodes' own bookkeeping.
 
 Run: ``source scripts/env.sh && python benchmarks/bench_wire.py``.
 """
@@ -22,11 +24,12 @@ import time
 from pathlib import Path
 
 import rclpy
-from rampgame_msgs.msg import CavCommands
+from rampgame_msgs.msg import CavCommands, RadarDetections, StepInfo, VehicleStates
 from rclpy.experimental import EventsExecutor
 
 from rampgame_bringup.direct import DirectAgents
-from rampgame_wire.conversions import radar_detections, set_commands, step_info, vehicle_states
+from rampgame_wire.cdr import to_message
+from rampgame_wire.conversions import codec_of, command_batch, decode, radar_detections, step_info, vehicle_states
 from rampgame_wire.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_RADAR, TOPIC_STEP
 from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.scenario import ScenarioConfig
@@ -44,7 +47,7 @@ def capture(scenario: ScenarioConfig, work: Path) -> tuple[float, list[tuple]]:
             data = core.current
             commands, declared = agents.step(data)
             if data.active_cavs and data.step % KEEP_EVERY == 0:
-                kept.append((data, commands))
+                kept.append((data, commands, declared))
             core.advance(commands, declared)
             steps += 1
     finally:
@@ -52,33 +55,38 @@ def capture(scenario: ScenarioConfig, work: Path) -> tuple[float, list[tuple]]:
     return (time.perf_counter() - start) / steps, kept
 
 
-def command_batch(step: int, commands) -> CavCommands:
-    """The fleet's CavCommands of one step."""
-    batch = CavCommands(step=step, host="/cav_fleet", partition_index=0, partition_count=1)
-    set_commands(batch, commands)
-    return batch
-
-
-BUILDERS = {
-    TOPIC_CAV_STATES: lambda data, commands: vehicle_states(data, data.is_cav),
-    TOPIC_RADAR: lambda data, commands: radar_detections(data),
-    TOPIC_STEP: lambda data, commands: step_info(data, 0.02),
-    TOPIC_COMMANDS: lambda data, commands: command_batch(data.step, commands),
+# each topic's message type and serialized message, as the bridge and the fleet make it
+TOPICS = {
+    TOPIC_CAV_STATES: (VehicleStates, lambda data, commands, declared: vehicle_states(data, data.is_cav)),
+    TOPIC_RADAR: (RadarDetections, lambda data, commands, declared: radar_detections(data)),
+    TOPIC_STEP: (StepInfo, lambda data, commands, declared: step_info(data, 0.02)),
+    TOPIC_COMMANDS: (CavCommands, lambda data, commands, declared: command_batch(
+        data.step, data.time, "/cav_fleet", (0, 1), commands, declared)),
 }
 
 
 class Wire:
-    """One publisher and one subscriber per topic in one node, on one EventsExecutor (the composed graph's)."""
+    """One publisher and one subscriber per topic in one node, on one EventsExecutor (the composed graph's),
+    carrying typed messages or (``raw``) the codec's bytes."""
 
-    def __init__(self, node, executor, first_step: tuple) -> None:
-        self.executor = executor
+    def __init__(self, node, executor, raw: bool) -> None:
+        self.executor, self.raw = executor, raw
         self.received: list = []
         self.publishers = {}
-        for topic, build in BUILDERS.items():
-            kind = type(build(*first_step))
-            self.publishers[topic] = node.create_publisher(kind, topic, STEP_QOS)
-            node.create_subscription(kind, topic, self.received.append, STEP_QOS)
+        prefix = "/bench_raw" if raw else "/bench_typed"
+        for topic, (message_type, _) in TOPICS.items():
+            self.publishers[topic] = node.create_publisher(message_type, prefix + topic, STEP_QOS)
+            take = (lambda data, t=message_type: self.received.append(decode(t, data))) if raw \
+                else self.received.append
+            node.create_subscription(message_type, prefix + topic, take, STEP_QOS, raw=raw)
         self.deliver(0)
+
+    def build(self, topic: str, step: tuple):
+        """The message of a topic at a step, as this wire sends it."""
+        message_type, serialized = TOPICS[topic]
+        if self.raw:
+            return serialized(*step)
+        return to_message(decode(message_type, serialized(*step)).__dict__, codec_of(message_type))
 
     def deliver(self, count: int) -> None:
         """Spin until ``count`` messages were taken (at once, if none is awaited: until every topic is matched)."""
@@ -96,14 +104,16 @@ class Wire:
 def time_steps(wire: Wire, steps: list[tuple]) -> dict[str, float]:
     """Seconds per step to build and publish each topic's message, and for each side's messages to be taken
     (the bridge's three, then the fleet's commands, as in the lockstep)."""
-    totals = dict.fromkeys([f"build {t}" for t in BUILDERS] + [f"publish {t}" for t in BUILDERS]
+    totals = dict.fromkeys([f"build {t}" for t in TOPICS] + [f"publish {t}" for t in TOPICS]
                            + ["take bridge -> fleet", "take fleet -> bridge"], 0.0)
-    bridge_topics = [t for t in BUILDERS if t != TOPIC_COMMANDS]
+    bridge_topics = [t for t in TOPICS if t != TOPIC_COMMANDS]
     for s in steps:
         for topics, side in ((bridge_topics, "take bridge -> fleet"), ([TOPIC_COMMANDS], "take fleet -> bridge")):
             for topic in topics:
+                if not wire.raw:  # a typed message is built from the values; their decoding is not its cost
+                    values = decode(TOPICS[topic][0], TOPICS[topic][1](*s)).__dict__
                 t0 = time.perf_counter()
-                message = BUILDERS[topic](*s)
+                message = wire.build(topic, s) if wire.raw else to_message(values, codec_of(TOPICS[topic][0]))
                 t1 = time.perf_counter()
                 wire.publishers[topic].publish(message)
                 totals[f"build {topic}"] += t1 - t0
@@ -125,8 +135,8 @@ def main() -> None:
                                         duration=args.duration, seed=1)
     with tempfile.TemporaryDirectory() as work:
         direct_step, steps = capture(scenario, Path(work))
-    cavs = statistics.mean(len(data.active_cavs) for data, _ in steps)
-    detections = statistics.mean(len(data.radar.distance) for data, _ in steps)
+    cavs = statistics.mean(len(data.active_cavs) for data, *_ in steps)
+    detections = statistics.mean(len(data.radar.distance) for data, *_ in steps)
     print(f"{len(steps)} steps kept, {cavs:.1f} CAVs and {detections:.0f} radar returns per step; "
           f"direct mode {1e6 * direct_step:.0f} us per step")
     rclpy.init()
@@ -134,18 +144,25 @@ def main() -> None:
     executor = EventsExecutor()
     executor.add_node(node)
     try:
-        wire = Wire(node, executor, steps[0])
-        runs = [time_steps(wire, steps) for _ in range(args.repeats)]
+        wires = {"typed": Wire(node, executor, raw=False), "codec": Wire(node, executor, raw=True)}
+        runs: dict[str, list[dict[str, float]]] = {name: [] for name in wires}
+        for _ in range(args.repeats):  # the two ways alternate: the machine's noise falls on both
+            for name, wire in wires.items():
+                runs[name].append(time_steps(wire, steps))
     finally:
         executor.shutdown()
         node.destroy_node()
         rclpy.try_shutdown()
-    rows = {k: statistics.median(r[k] for r in runs) for k in runs[0]}
-    for name, seconds in rows.items():
-        print(f"{name:>28} {1e6 * seconds:>7.1f} us")
-    wire_time = sum(rows.values())
-    print(f"per step: {1e6 * wire_time:.0f} us of messages against {1e6 * direct_step:.0f} us of direct mode: "
-          f"a composed graph's wall time is at least {(direct_step + wire_time) / direct_step:.2f}x direct's")
+    rows = {name: {k: statistics.median(r[k] for r in timings) for k in timings[0]} for name, timings in runs.items()}
+    print(f"{'us per step':>28} {'typed':>8} {'codec':>8}")
+    for key in rows["typed"]:
+        print(f"{key:>28} {1e6 * rows['typed'][key]:>8.1f} {1e6 * rows['codec'][key]:>8.1f}")
+    totals = {name: sum(row.values()) for name, row in rows.items()}
+    print(f"{'sum':>28} {1e6 * totals['typed']:>8.0f} {1e6 * totals['codec']:>8.0f}   (codec / typed "
+          f"{totals['codec'] / totals['typed']:.2f})")
+    for name, total in totals.items():
+        print(f"{name}: {1e6 * total:.0f} us of messages against {1e6 * direct_step:.0f} us of direct mode: a composed "
+              f"graph's wall time is at least {(direct_step + total) / direct_step:.2f}x direct's")
 
 
 if __name__ == "__main__":

@@ -11,6 +11,7 @@ from rclpy.exceptions import InvalidParameterValueException
 from rclpy.executors import SingleThreadedExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
+from rclpy.serialization import serialize_message
 
 from ros_helpers import spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
@@ -28,6 +29,7 @@ class ConstantClient(Node):
         self.acceleration = acceleration
         self.silent_steps: range = range(0)
         self.bad_batches: list[CavCommands] = []
+        self.garbage: list[bytes] = []  # published as they are: bytes that are no CavCommands
         self.steps: list[StepInfo] = []
         self.cav_states: dict[int, VehicleStates] = {}
         self.status: list[RunStatus] = []
@@ -44,7 +46,9 @@ class ConstantClient(Node):
                 bad.step = msg.step if bad.step == 0 else bad.step
                 bad.vehicle_id = [msg.active_cavs[0] if v == ACTIVE else v for v in bad.vehicle_id]
                 self._pub.publish(bad)
-            self.bad_batches = []
+            for data in self.garbage:
+                self._pub.publish(data)
+            self.bad_batches, self.garbage = [], []
         if not msg.active_cavs or msg.step in self.silent_steps:
             return
         out = CavCommands(step=msg.step, host=self.get_fully_qualified_name())
@@ -162,9 +166,12 @@ def test_bad_commands_are_rejected_and_counted(graph):
     foreign = CavCommands(host="/intruder", vehicle_id=[ACTIVE], acceleration=[3.0],
                           target_lane=[CavCommands.NO_LANE_CHANGE], role=[0])
     client.bad_batches = [nan, inf, unknown, stale, foreign]
+    # the bridge reads /cav_commands raw: bytes cut short or in another encoding are dropped and counted
+    whole = serialize_message(CavCommands(step=1, host="/x", vehicle_id=["main.1"], acceleration=[1.0]))
+    client.garbage = [whole[:len(whole) // 2], b"\x00\x00\x00\x00" + whole[4:]]
     assert spin_until(executor, lambda: bridge.core.counters.rejected_commands >= 5, timeout_sec=30)
     spin_until(executor, lambda: False, timeout_sec=0.5)  # more steps: nothing else is rejected
-    assert bridge.core.counters.rejected_commands == 5
+    assert bridge.core.counters.rejected_commands == 5 and bridge.malformed_batches == 2
     assert bridge.core.counters.fallback_steps == 0  # the intruder's command displaced nothing
     assert bridge.core.counters.collisions == 0
 

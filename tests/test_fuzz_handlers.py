@@ -1,7 +1,9 @@
 """Hypothesis fuzzing of the two input handlers that take other processes' messages:
-the bridge's command handler (CavCommands -> ScenarioRun.advance) and the fleet's V2V handler
-(GameInvitations/GameResponses -> V2VMailbox). Whatever arrives, nothing raises, every bad
-entry is rejected and counted, and what is applied stays within -5...3 m/s^2."""
+the bridge's command handler (CavCommands bytes -> ScenarioRun.advance) and the fleet's V2V handler
+(GameInvitations/GameResponses bytes -> V2VMailbox), as they read them: the CDR bytes of any message a
+writer may send, decoded by rampgame_wire.cdr, and bytes that are no such message. Whatever arrives,
+nothing raises but the decoder's ValueError, every bad entry is rejected and counted, and what is applied
+stays within -5...3 m/s^2."""
 
 from __future__ import annotations
 
@@ -11,12 +13,12 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from rampgame_msgs.msg import CavCommands, GameInvitations, GameResponses
+from rampgame_msgs.msg import CavCommands, GameInvitations, GameResponses, RadarDetections, StepInfo, VehicleStates
+from rclpy.serialization import serialize_message
 
 from rampgame_cav.lockstep import V2VMailbox
-from rampgame_wire.conversions import v2v_messages
 from rampgame_cav.strategy import V2VKind
-from rampgame_wire.conversions import commands_from
+from rampgame_wire.conversions import commands_from, decode, v2v_messages
 from rampgame_wire.records import Command
 from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.scenario import ScenarioConfig
@@ -35,7 +37,7 @@ def test_any_command_batch_parses_to_its_complete_entries(ids, accelerations, la
                                                           kinds, step):
     msg = CavCommands(step=step, host="/h", vehicle_id=ids, acceleration=accelerations, target_lane=lanes,
                       role=roles, v2v_sender=senders, v2v_recipient=recipients, v2v_kind=kinds)
-    commands, declared = commands_from(msg)
+    commands, declared = commands_from(decode(CavCommands, serialize_message(msg)))
     assert len(commands) == min(len(ids), len(accelerations), len(lanes), len(roles))
     assert len(declared) == min(len(senders), len(recipients), len(kinds))
     for i, c in enumerate(commands):
@@ -112,7 +114,7 @@ def test_any_v2v_batch_is_stored_or_dropped_and_counted(kind, step, rows, cut):
     lengths = [len(getattr(msg, name)) for name in columns]
     complete = rows[:min(lengths)]
     mailbox = V2VMailbox()
-    messages, ragged = v2v_messages(msg, kind)
+    messages, ragged = v2v_messages(decode(type(msg), serialize_message(msg)), kind)
     mailbox.malformed += ragged
     for key, message in messages:
         mailbox.put(key, message) if message is not None else mailbox.drop(key)
@@ -132,3 +134,18 @@ def test_any_v2v_batch_is_stored_or_dropped_and_counted(kind, step, rows, cut):
         assert any((m.recipient, m.sender) == pair for m in delivered) or \
             any(broken(r) for r in complete if (r[1], r[0]) == pair)
     assert all(math.isfinite(m.s) and math.isfinite(m.speed) for m in delivered)
+
+
+READ_RAW = (CavCommands, GameInvitations, GameResponses, StepInfo, VehicleStates, RadarDetections)
+
+
+@FUZZ
+@given(message_type=st.sampled_from(READ_RAW), data=st.binary(max_size=200), cut=st.integers(0, 400))
+def test_bytes_that_are_no_message_raise_only_the_decoders_error(message_type, data, cut):
+    """A raw subscription hands over whatever a writer sent: random bytes, and a real message cut short."""
+    whole = serialize_message(message_type(step=3))
+    for sample in (b"\x00\x01\x00\x00" + data, whole[:cut % len(whole)]):
+        try:
+            decode(message_type, sample)
+        except ValueError:
+            pass

@@ -25,8 +25,8 @@ from rampgame_cav.lockstep import WholeStep, StepAssembler, StepNotice
 from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import Geometry, StrategyConfig, V2VKind, V2VMessage, strategy_factory
 from rampgame_cav.strategy.batch import CavRows, RadarRows
-from rampgame_wire.conversions import (append_declared, append_v2v, deliveries, radar_columns, set_commands,
-                                       state_columns, v2v_messages)
+from rampgame_wire.conversions import (command_batch, decode, deliveries, radar_columns, state_columns, v2v_batch,
+                                       v2v_messages)
 from rampgame_wire.node_main import run_node
 from rampgame_wire.parameters import config_mapping_from_parameters, declare_config_parameters, reject_changes_of
 from rampgame_wire.partitions import partition_of
@@ -68,6 +68,7 @@ class CavFleetNode(Node):
         self._hosted: dict[str, bool] = {}  # vehicle id -> whether this fleet hosts it (fixed per id)
         self.geometry: Geometry | None = None
         self.steps = StepAssembler(self.hosts)
+        self.malformed_samples = 0
         self.done = False
         self.bridge_lost = False
         self.exit_reason = ""
@@ -77,13 +78,13 @@ class CavFleetNode(Node):
         self._pub_responses = self.create_publisher(GameResponses, TOPIC_RESPONSES, STEP_QOS)
         self._pub_decisions = self.create_publisher(GameDecisions, TOPIC_DECISIONS, STEP_QOS)
         self.create_subscription(ScenarioInfo, TOPIC_SCENARIO, self._on_scenario, LATCHED_QOS)
-        self.create_subscription(StepInfo, TOPIC_STEP, self._on_step_info, STEP_QOS)
-        self.create_subscription(VehicleStates, TOPIC_CAV_STATES, self._on_cav_states, STEP_QOS)
-        self.create_subscription(RadarDetections, TOPIC_RADAR, self._on_radar, STEP_QOS)
-        self.create_subscription(GameInvitations, TOPIC_INVITATIONS,
-                                 lambda m: self._on_v2v(m, V2VKind.INVITATION), STEP_QOS)
-        self.create_subscription(GameResponses, TOPIC_RESPONSES, lambda m: self._on_v2v(m, V2VKind.RESPONSE),
-                                 STEP_QOS)
+        # the per-step topics come in and go out as CDR bytes (rampgame_wire.cdr): no message object is built
+        for message_type, topic, callback in (
+                (StepInfo, TOPIC_STEP, self._on_step_info), (VehicleStates, TOPIC_CAV_STATES, self._on_cav_states),
+                (RadarDetections, TOPIC_RADAR, self._on_radar),
+                (GameInvitations, TOPIC_INVITATIONS, lambda m: self._on_v2v(m, V2VKind.INVITATION)),
+                (GameResponses, TOPIC_RESPONSES, lambda m: self._on_v2v(m, V2VKind.RESPONSE))):
+            self.create_subscription(message_type, topic, self._decoding(message_type, callback), STEP_QOS, raw=True)
         self.create_subscription(RunStatus, TOPIC_RUN_STATUS, self._on_status, STEP_QOS)
         self._bridge_seen = False
         self.create_timer(0.5, self._watch_bridge)
@@ -102,6 +103,19 @@ class CavFleetNode(Node):
         return ours
 
     # -- inputs -------------------------------------------------------------------------
+    def _decoding(self, message_type: type, callback):
+        """A raw subscription's callback: the bytes decoded, a malformed sample logged, counted and dropped."""
+        def on_bytes(data: bytes) -> None:
+            try:
+                msg = decode(message_type, data)
+            except ValueError as error:
+                self.malformed_samples += 1
+                self.get_logger().warning(f"dropped a malformed {message_type.__name__} "
+                                          f"({self.malformed_samples} so far): {error}", throttle_duration_sec=1.0)
+                return
+            callback(msg)
+        return on_bytes
+
     def _on_scenario(self, msg: ScenarioInfo) -> None:
         if self.geometry is None:
             self.geometry = Geometry(msg.merge_zone_length, int(msg.mainline_lanes), msg.step_length,
@@ -109,16 +123,16 @@ class CavFleetNode(Node):
             self.host = AgentHost(self._strategy, self.strategy_config, self.geometry)
         self._try_compute()
 
-    def _on_step_info(self, msg: StepInfo) -> None:
+    def _on_step_info(self, msg) -> None:
         self._last_step_wall = time.monotonic()
         self.steps.add_record(StepNotice(msg.step, tuple(msg.active_cavs), tuple(msg.left), tuple(deliveries(msg))))
         self._try_compute()
 
-    def _on_cav_states(self, msg: VehicleStates) -> None:
+    def _on_cav_states(self, msg) -> None:
         self.steps.add_states(msg.step, msg)
         self._try_compute()
 
-    def _on_radar(self, msg: RadarDetections) -> None:
+    def _on_radar(self, msg) -> None:
         self.steps.add_radar(msg.step, msg)
         self._try_compute()
 
@@ -172,19 +186,17 @@ class CavFleetNode(Node):
         k, ours, states, radar = ready.record.step, ready.hosted, ready.states, ready.radar
         cavs = CavRows(ours, *state_columns(states, ours))
         radar_rows = RadarRows(*radar_columns(radar, ours))
-        commands = CavCommands(step=k, host=self.get_fully_qualified_name(), partition_index=self._index,
-                               partition_count=0 if self._only else self._count)
-        stamp_k = commands.header.stamp = self._stamp(k)
+        time_k = k * self.geometry.step_length
         report_games = self._pub_decisions.get_subscription_count() > 0  # observers only: built when one listens
         agents = self.host.step(k, cavs, radar_rows, {v: tuple(m) for v, m in ready.inbox.items()})
-        set_commands(commands, [agent.command(k) for agent in agents])
         sent: dict[V2VKind, list[V2VMessage]] = {V2VKind.INVITATION: [], V2VKind.RESPONSE: []}
+        declared: list[tuple[str, str, int]] = []  # in the agents' order, as direct mode declares them
         games: list[GameDecision] = []
         for agent in agents:
             vehicle_id, d = agent.vehicle_id, agent.decision
             for m in agent.sent:
                 sent[m.kind].append(m)
-                append_declared(commands, m.sender, m.recipient, m.kind)
+                declared.append((m.sender, m.recipient, int(m.kind)))
             games.extend(GameDecision(
                 ego=vehicle_id, competitor=g.competitor, game_type=int(g.game_type), role=int(g.role),
                 ego_cost_lead=g.ego_cost_lead, ego_cost_follow=g.ego_cost_follow,
@@ -193,23 +205,16 @@ class CavFleetNode(Node):
                 for g in (d.games if report_games else ()))
         # the commands first: the bridge steps on them while the V2V goes out (it is due at k + 1 at the
         # earliest, and a fleet waits for what is due before it computes a step)
-        self._pub_commands.publish(commands)
-        # a batch is built only when it has entries (each message costs its construction and its header's)
-        for kind, publisher, batch_type in ((V2VKind.INVITATION, self._pub_invitations, GameInvitations),
-                                            (V2VKind.RESPONSE, self._pub_responses, GameResponses)):
-            if sent[kind]:
-                batch = batch_type(step=k)
-                batch.header.stamp = stamp_k
-                for m in sent[kind]:
-                    append_v2v(batch, m)
-                publisher.publish(batch)
+        self._pub_commands.publish(command_batch(
+            k, time_k, self.get_fully_qualified_name(), (self._index, 0 if self._only else self._count),
+            [agent.command(k) for agent in agents], declared))
+        for kind, publisher in ((V2VKind.INVITATION, self._pub_invitations), (V2VKind.RESPONSE, self._pub_responses)):
+            if sent[kind]:  # a batch only when it has entries
+                publisher.publish(v2v_batch(kind, k, time_k, sent[kind]))
         if games:
             decisions = GameDecisions(step=k, decisions=games)
-            decisions.header.stamp = stamp_k
+            decisions.header.stamp = stamp(time_k)
             self._pub_decisions.publish(decisions)
-
-    def _stamp(self, k: int):
-        return stamp(k * self.geometry.step_length)
 
 
 def _main(argv: list[str] | None, prog: str, description: str) -> None:

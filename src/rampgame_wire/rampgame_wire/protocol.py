@@ -39,7 +39,13 @@ INPUT_QOS = QoSProfile(history=HistoryPolicy.KEEP_LAST, depth=10, reliability=Re
                        durability=DurabilityPolicy.VOLATILE)  # a person's key presses: few, small, none to lose
 
 
+def stamp_fields(time_s: float) -> tuple[int, int]:
+    """(sec, nanosec) of a simulation time in seconds."""
+    sec = int(time_s)
+    return sec, int(round((time_s - sec) * 1e9))
+
+
 def stamp(time_s: float) -> Time:
     """builtin_interfaces/Time of a simulation time in seconds."""
-    sec = int(time_s)
-    return Time(sec=sec, nanosec=int(round((time_s - sec) * 1e9)))
+    sec, nanosec = stamp_fields(time_s)
+    return Time(sec=sec, nanosec=nanosec)

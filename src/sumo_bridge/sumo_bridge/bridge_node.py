@@ -35,7 +35,8 @@ from rosgraph_msgs.msg import Clock
 from std_msgs.msg import UInt64
 
 from rampgame_fuel import FuelModel
-from rampgame_wire.conversions import commands_from, radar_detections, status_counts, step_info, vehicle_states
+from rampgame_wire.conversions import (commands_from, decode, radar_detections, status_counts, step_info,
+                                       vehicle_states)
 from rampgame_wire.node_main import run_node
 from rampgame_wire.parameters import config_mapping_from_parameters, declare_config_parameters, reject_changes_of
 from rampgame_wire.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, RECORDER_PROGRESS_EVERY, STEP_QOS,
@@ -99,13 +100,15 @@ class SumoBridgeNode(Node):
         self._pub_step = self.create_publisher(StepInfo, TOPIC_STEP, STEP_QOS, event_callbacks=matched)
         self._pub_status = self.create_publisher(RunStatus, TOPIC_RUN_STATUS, STEP_QOS, event_callbacks=matched)
         self._pub_scenario = self.create_publisher(ScenarioInfo, TOPIC_SCENARIO, LATCHED_QOS)
-        self.create_subscription(CavCommands, TOPIC_COMMANDS, self._on_commands, STEP_QOS,
+        # the per-step topics go out and /cav_commands comes in as CDR bytes (rampgame_wire.cdr): no message object
+        self.create_subscription(CavCommands, TOPIC_COMMANDS, self._on_commands, STEP_QOS, raw=True,
                                  event_callbacks=SubscriptionEventCallbacks(matched=lambda _: self._try_start()))
         if scenario.bridge.human_vehicle:
             self.create_subscription(DriverInput, TOPIC_DRIVER_INPUT, self._on_driver_input, INPUT_QOS)
         if self.recorder is not None:
             self.create_subscription(UInt64, TOPIC_RECORDER_PROGRESS, self._on_recorder_progress, STEP_QOS)
         self._commands: list[Command] = []     # everything received for the current step
+        self.malformed_batches = 0
         self._declared: list[tuple[str, str, int]] = []
         self._wall_start = time.monotonic()
         self._status_published: tuple[int, ...] | None = None  # the counts of the last /run_status sent
@@ -160,8 +163,15 @@ class SumoBridgeNode(Node):
         return [info.node_name for info in lookup(topic) if info.node_name != own]
 
     # -- lockstep -----------------------------------------------------------------------
-    def _on_commands(self, msg: CavCommands) -> None:
+    def _on_commands(self, data: bytes) -> None:
         if self.done or not self.started:
+            return
+        try:
+            msg = decode(CavCommands, data)
+        except ValueError as error:
+            self.malformed_batches += 1
+            self.get_logger().warning(f"ignored a malformed command batch ({self.malformed_batches} so far): {error}",
+                                      throttle_duration_sec=1.0)
             return
         current = self.core.current.step
         commands, declared = commands_from(msg)
