@@ -63,7 +63,7 @@ CASES = {
                                r"need --mode ros"),
     "composed graph in direct mode": (lambda d: [*RUN, "--demand", "1400", "--penetration", "0.5", "--graph",
                                                  "composed"], r"--graph composed .* needs --mode ros"),
-    "unreadable bag": (lambda d: ["analyze", str(d / "nothing_here")], r"not a readable rosbag2 folder"),
+    "unreadable bag": (lambda d: ["analyze", str(_junk_bag(d))], r"not a readable rosbag2 folder"),
     "override of an unknown parameter": (
         lambda d: [*SWEEP, "--set", "demand.rampshare=0.4"],
         r"unknown scenario parameter 'demand.rampshare' \(did you mean demand.ramp_share"),
@@ -74,6 +74,14 @@ CASES = {
     "malformed variants file": (lambda d: [*SWEEP, "--variants", _config(d, "variants: {a: 1}\n")],
                                 r"must hold 'variants:', a non-empty list"),
 }
+
+
+def _junk_bag(folder: Path) -> Path:
+    """A folder that looks like a bag (its metadata.yaml) but is none."""
+    bag = folder / "bag"
+    bag.mkdir()
+    (bag / "metadata.yaml").write_text("rosbag2_bagfile_information: [not, a, bag]\n")
+    return bag
 
 
 def _write(path: Path, text: str) -> Path:

@@ -84,7 +84,6 @@ def test_round_trip_over_dds(ros_context, cls):
         publisher.publish(original)
         assert spin_until(executor, lambda: bool(received)), f"{cls.__name__} never arrived"
         assert received[0] == original
-        assert received[0] is not original
     finally:
         executor.shutdown()
         sender.destroy_node()

@@ -26,7 +26,13 @@ def test_small_grid_report_and_skip(tmp_path):
     assert len(rows) == 4 and all(r["status"] == "ok" for r in rows)
     assert "ETA" in first.stderr
     report = (out / "report.md").read_text()
-    assert "Table 4" in report and "(9.07)" in report and "(167.5)" in report
+    # each cell is our number from results.csv beside the paper's (Table 4: 19.01 m/s and 18.9 m/s at 100 %,
+    # congested; Table 5: 167.5 g/mile at 0 %)
+    cell = {(r["demand"], r["penetration"]): r for r in rows}
+    full, none = cell[("3400.0", "1.0")], cell[("3400.0", "0.0")]
+    assert f"| {float(full['ramp_avg_speed_mps']):.2f} (19.01) |" in report
+    assert f"| {float(full['mainline_avg_speed_mps']):.2f} (18.9) |" in report
+    assert f"| {float(none['ramp_fuel_g_per_mile']):.2f} (167.5) |" in report
     for png in ("fig4_speed.png", "fig5_fuel.png", "vs_penetration.png", "time_space.png"):
         assert (out / png).stat().st_size > 10_000
     logs = sorted(out.glob("runs/*/run.log"))

@@ -46,7 +46,11 @@ def test_eco_is_one_half_for_steady_driving_and_grows_with_fuel():
 
 @pytest.mark.parametrize("lane", [LANE_RAMP, 0])
 def test_the_weighted_eco_term_adds_to_each_action_cost(lane):
-    # a ramp (Eq. 8) or mainline (Eq. 7) ego at 15 m/s, a competitor 10 m ahead in the other lane at 14 m/s
+    # a ramp (Eq. 8) or mainline (Eq. 7) ego at 15 m/s, a competitor 10 m ahead in the other lane at 14 m/s;
+    # over the 1 s horizon (the fuel of each action by hand, M = f = 1.4788 t, MOVES' A, B, C):
+    # steady: VSP = (0.156461 * 15 + 0.002002 * 15^2 + 0.000493 * 15^3) / 1.4788 = 3.017 kW/t at 33.6 mph: mode 23
+    # lead, +1 m/s^2: VSP = 3.017 + 15 = 18.0 at 15 m/s ... 19.4 at 16 m/s, 25-50 mph: mode 28 all the way
+    # follow, -2 m/s^2 (-4.5 mph/s, braking): mode 0 all the way
     ego = EgoState("ego", Origin.RAMP if lane == LANE_RAMP else Origin.MAINLINE, lane, 20.0, 15.0, 0.0, 5.0)
     other = Competitor("other", 0 if lane == LANE_RAMP else LANE_RAMP, 30.0, 14.0, 0.0, 5.0)
     a_lead, a_follow, c_lead, c_follow = 1.0, -2.0, 0.5, -1.0
@@ -54,9 +58,9 @@ def test_the_weighted_eco_term_adds_to_each_action_cost(lane):
     w = 0.4
     with_eco = GameTheoryStrategy(StrategyConfig(eco_weight=w))._action_costs(ego, other, a_lead, a_follow, c_lead,
                                                                               c_follow, 300.0)
-    steady = predicted_fuel(MOVES, 15.0, 0.0, 1.0)
-    eco_lead = eco(predicted_fuel(MOVES, 15.0, a_lead, 1.0), steady)
-    eco_follow = eco(predicted_fuel(MOVES, 15.0, a_follow, 1.0), steady)
+    steady, lead, follow = _grams_per_s(23), _grams_per_s(28), _grams_per_s(0)
+    eco_lead = (1 + math.tanh(lead / steady - 1)) / 2
+    eco_follow = (1 + math.tanh(follow / steady - 1)) / 2
     assert with_eco[0] == pytest.approx(paper[0] + w * eco_lead)
     assert with_eco[1] == pytest.approx(paper[1] + w * eco_follow)
     assert eco_lead > 0.5 > eco_follow  # accelerating burns more than steady driving, braking less

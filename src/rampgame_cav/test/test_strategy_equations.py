@@ -12,6 +12,7 @@ from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_accel
                                              speed_tracking_acceleration, stop_before_acceleration)
 from rampgame_cav.strategy.costs import cost_mainline, cost_ramp, mobility, predicted, risk_1, risk_d2e, ttc_predict
 from rampgame_cav.strategy.game import cost_table, solve_cooperative, solve_non_cooperative
+from rampgame_cav.strategy.game_theory import Competitor, GameTheoryStrategy
 from rampgame_cav.strategy.lanes import can_fall_in_behind, can_stop_behind, is_lane_change_safe
 from rampgame_cav.strategy.model import Detection, EgoState
 from rampgame_wire.enums import LANE_RAMP, Origin, Role
@@ -231,3 +232,22 @@ def test_a_committing_ramp_vehicle_asks_the_follower_to_brake_not_for_a_ttc():
     closest = Detection("main.1", 0, -18.3, 10.0, 5.0)  # 13.3 m < 13.33
     assert not is_lane_change_safe(cfg, ego, (closest,), 0, committing=True, pull_away=3.0)
     assert not is_lane_change_safe(cfg, ego, (closest,), 0, pull_away=3.0)  # not committing: TTC 1.3 s < 4 s
+
+
+def test_d2e_mode_current_puts_the_present_distance_to_the_end_in_both_actions():
+    # a ramp ego at s = 20 m, 15 m/s, the zone ending at 89 m, a lane-0 competitor 10 m ahead at 14 m/s; over 1 s
+    # leading (+1 m/s^2) predicts s = 35.5 m at 16 m/s, following (-2 m/s^2) s = 34 m at 13 m/s. Eq. 5 with
+    # t_h = 3 s: now (1 - tanh(69 / 15 / 3)) / 2, predicted (1 - tanh(53.5 / 16 / 3)) / 2 and
+    # (1 - tanh(55 / 13 / 3)) / 2; Eq. 8 halves risk_d2e, so each cost moves by half the difference.
+    ego = EgoState("ego", Origin.RAMP, LANE_RAMP, 20.0, 15.0, 0.0, 5.0)
+    other = Competitor("other", 0, 30.0, 14.0, 0.0, 5.0)
+
+    def costs(mode: str) -> tuple[float, float]:
+        cfg = StrategyConfig(d2e_mode=mode, cost_horizon=1.0, headway_threshold=3.0)
+        return GameTheoryStrategy(cfg)._action_costs(ego, other, 1.0, -2.0, 0.5, -1.0, 89.0)
+
+    now = (1 - math.tanh(69 / 15 / 3)) / 2
+    lead, follow = (1 - math.tanh(53.5 / 16 / 3)) / 2, (1 - math.tanh(55 / 13 / 3)) / 2
+    predicted_costs, current_costs = costs("predicted"), costs("current")
+    assert current_costs[0] - predicted_costs[0] == pytest.approx((now - lead) / 2)
+    assert current_costs[1] - predicted_costs[1] == pytest.approx((now - follow) / 2)

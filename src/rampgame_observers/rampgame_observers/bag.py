@@ -11,7 +11,7 @@ from __future__ import annotations
 from pathlib import Path
 
 from ament_index_python.packages import get_package_share_directory
-from rosbags.rosbag2 import Reader, StoragePlugin, Writer
+from rosbags.rosbag2 import Reader, ReaderError, StoragePlugin, Writer
 from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 from rosbags.typesys.store import Typestore
 
@@ -58,7 +58,14 @@ class BagWriter:
 def read_messages(path: Path, topics: list[str]):
     """Yield (topic, timestamp, deserialised message) of ``topics`` from a bag."""
     store = workspace_typestore()
-    with Reader(path) as reader:
+    try:
+        reader = Reader(path)
+        reader.open()
+    except (ReaderError, KeyError, TypeError, ValueError) as error:  # rosbags' reading of a malformed metadata.yaml
+        raise ValueError(f"{path} is not a readable rosbag2 folder: {error or type(error).__name__}") from error
+    try:
         connections = [c for c in reader.connections if c.topic in topics]
         for connection, timestamp, raw in reader.messages(connections=connections):
             yield connection.topic, timestamp, store.deserialize_cdr(raw, connection.msgtype)
+    finally:
+        reader.close()

@@ -26,6 +26,10 @@ ENCAPSULATION = b"\x00\x01\x00\x00"  # CDR, little endian
 _NUMERIC = {"double": "<f8", "float": "<f4", "uint64": "<u8", "int64": "<i8", "uint32": "<u4", "int32": "<i4",
             "uint16": "<u2", "int16": "<i2", "uint8": "u1", "int8": "i1", "boolean": "?", "octet": "u1"}
 _U32 = struct.Struct("<I")
+_STAMP = struct.Struct("<iI")
+_STRUCT = {"double": "d", "float": "f", "uint64": "Q", "int64": "q", "uint32": "I", "int32": "i", "uint16": "H",
+           "int16": "h", "uint8": "B", "int8": "b", "boolean": "?", "octet": "B"}  # the same types for struct
+_PADDING = [bytes(n) for n in range(8)]  # the zeros that align the next field
 _HEADER = "std_msgs/Header"
 
 
@@ -35,6 +39,7 @@ class Codec:
     def __init__(self, message_type: type) -> None:
         self.message_type = message_type
         self.fields: list[tuple[str, str, np.dtype | None]] = []  # (name, kind, numpy dtype)
+        self._scalars: dict[str, struct.Struct] = {}                # a scalar field's packing
         for name, type_name in message_type.get_fields_and_field_types().items():
             if type_name == _HEADER:
                 self.fields.append((name, "header", None))
@@ -44,6 +49,7 @@ class Codec:
                 self.fields.append((name, "strings", None))
             elif type_name in _NUMERIC:
                 self.fields.append((name, "scalar", np.dtype(_NUMERIC[type_name])))
+                self._scalars[name] = struct.Struct("<" + _STRUCT[type_name])
             elif type_name.startswith("sequence<") and type_name[9:-1] in _NUMERIC:
                 self.fields.append((name, "array", np.dtype(_NUMERIC[type_name[9:-1]])))
             else:
@@ -62,26 +68,27 @@ class Codec:
         out = bytearray(ENCAPSULATION)
         for name, kind, dtype in self.fields:
             value = values[name]
-            if kind == "header":
-                sec, nanosec, frame_id = value
-                _align(out, 4)
-                out += struct.pack("<iI", sec, nanosec)
-                self._put_string(out, frame_id)
-            elif kind == "string":
-                self._put_string(out, value)
-            elif kind == "strings":
-                _align(out, 4)
-                out += self._string_block(name, tuple(value))
-            elif kind == "scalar":
-                _align(out, dtype.itemsize)
-                out += np.asarray(value, dtype).tobytes()
-            else:
+            if kind == "array":
                 array = np.ascontiguousarray(value, dtype)
-                _align(out, 4)
+                size = dtype.itemsize
+                out += _PADDING[-len(out) % 4]  # aligned from the payload's start, byte 4 of ``out``
                 out += _U32.pack(len(array))
                 if len(array):
-                    _align(out, array.itemsize)
+                    out += _PADDING[(4 - len(out)) % size]
                     out += array.tobytes()
+            elif kind == "strings":
+                out += _PADDING[-len(out) % 4]
+                out += self._string_block(name, tuple(value))
+            elif kind == "scalar":
+                out += _PADDING[(4 - len(out)) % dtype.itemsize]
+                out += self._scalars[name].pack(value)
+            elif kind == "string":
+                self._put_string(out, value)
+            else:
+                sec, nanosec, frame_id = value
+                out += _PADDING[-len(out) % 4]
+                out += _STAMP.pack(sec, nanosec)
+                self._put_string(out, frame_id)
         return bytes(out)
 
     def _string_block(self, name: str, texts: tuple[str, ...]) -> bytes:
@@ -104,7 +111,7 @@ class Codec:
         return self._fragments[text]
 
     def _put_string(self, out: bytearray, text: str) -> None:
-        _align(out, 4)
+        out += _PADDING[-len(out) % 4]
         fragment = self._fragments.get(text) or self._fragment(text)
         out += fragment[:len(fragment) - self._trailing[text]]
 
@@ -123,27 +130,27 @@ class Codec:
         data = bytes(data)
         pos, values = 4, {}
         for name, kind, dtype in self.fields:
-            if kind == "header":
-                pos = _aligned(pos, 4)
-                sec, nanosec = struct.unpack_from("<iI", data, pos)
-                text, pos = self._get_string(data, pos + 8)
-                values[name] = (sec, nanosec, text)
-            elif kind == "string":
-                values[name], pos = self._get_string(data, pos)
-            elif kind == "strings":
-                values[name], pos = self._get_string_block(name, data, _aligned(pos, 4))
-            elif kind == "scalar":
-                pos = _aligned(pos, dtype.itemsize)
-                values[name] = np.frombuffer(data, dtype, 1, pos)[0].item()
-                pos += dtype.itemsize
-            else:
-                pos = _aligned(pos, 4)
+            if kind == "array":
+                pos += -pos % 4  # aligned from the payload's start, byte 4 of ``data``
                 (count,) = _U32.unpack_from(data, pos)
                 pos += 4
                 if count:
-                    pos = _aligned(pos, dtype.itemsize)
+                    pos += (4 - pos) % dtype.itemsize
                 values[name] = np.frombuffer(data, dtype, count, pos)
                 pos += count * dtype.itemsize
+            elif kind == "strings":
+                values[name], pos = self._get_string_block(name, data, pos + -pos % 4)
+            elif kind == "scalar":
+                pos += (4 - pos) % dtype.itemsize
+                (values[name],) = self._scalars[name].unpack_from(data, pos)
+                pos += dtype.itemsize
+            elif kind == "string":
+                values[name], pos = self._get_string(data, pos)
+            else:
+                pos += -pos % 4
+                sec, nanosec = _STAMP.unpack_from(data, pos)
+                text, pos = self._get_string(data, pos + 8)
+                values[name] = (sec, nanosec, text)
         return values
 
     def _get_string_block(self, name: str, data: bytes, pos: int) -> tuple[tuple[str, ...], int]:
@@ -170,7 +177,7 @@ class Codec:
         return self._read_blocks[name][1], end
 
     def _get_string(self, data: bytes, pos: int) -> tuple[str, int]:
-        pos = _aligned(pos, 4)
+        pos += -pos % 4
         (size,) = _U32.unpack_from(data, pos)
         stop = pos + 3 + size
         if size == 0 or stop >= len(data) or data[stop]:
@@ -180,13 +187,6 @@ class Codec:
         if text is None:
             text = self._texts[raw] = raw.decode()
         return text, stop + 1
-
-
-def _align(out: bytearray, size: int) -> None:
-    """Pad ``out`` (encapsulation header included) so that the payload's next byte is ``size``-aligned."""
-    pad = -(len(out) - 4) % size
-    if pad:
-        out += bytes(pad)
 
 
 def _aligned(pos: int, size: int) -> int:

@@ -1,0 +1,109 @@
+"""Direct mode against SUMO's own cost: where a direct step's time goes, measured in one run.
+
+Runs one scenario (default: congested 3400 veh/h, 100 % CAVs, seed 1) in direct mode and times, step by step
+in that same run, SUMO's own work (``simulationStep`` and the two subscription reads, through a timing proxy
+on the libsumo module) and each part of the rest: the vehicle records, the step's columns, the radar, the
+agents' decisions, applying the commands, the metrics. Prints each part per step and the full direct step's
+ratio to SUMO's step plus its read (the run's start, building the network and SUMO's loading, excluded).
+
+Run: ``source scripts/env.sh && python benchmarks/bench_direct.py --duration 300``.
+"""
+
+from __future__ import annotations
+
+import argparse
+import tempfile
+import time
+from collections import defaultdict
+from collections.abc import Callable
+from pathlib import Path
+from types import ModuleType
+from typing import Any
+
+from rampgame_bringup.direct import DirectAgents
+from rampgame_bringup.runner import RunConfig
+from sumo_bridge.metrics import MetricsCollector
+from sumo_bridge.scenario_run import ScenarioRun
+
+TIMES: dict[str, float] = defaultdict(float)
+
+
+def timed(name: str, function: Callable) -> Callable:
+    """``function``, its time added to ``TIMES[name]``."""
+
+    def call(*args: Any, **kwargs: Any) -> Any:
+        start = time.perf_counter()
+        try:
+            return function(*args, **kwargs)
+        finally:
+            TIMES[name] += time.perf_counter() - start
+
+    return call
+
+
+class Proxy:
+    """A module (or domain) whose named functions are timed; everything else passes through."""
+
+    def __init__(self, wrapped: ModuleType, timed_functions: dict[str, str], **domains: "Proxy") -> None:
+        self._wrapped = wrapped
+        for attribute, name in timed_functions.items():
+            setattr(self, attribute, timed(name, getattr(wrapped, attribute)))
+        for attribute, domain in domains.items():
+            setattr(self, attribute, domain)
+
+    def __getattr__(self, attribute: str) -> Any:
+        return getattr(self._wrapped, attribute)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
+    parser.add_argument("--penetration", type=float, default=1.0, help="CAV share, 0..1 (default 1)")
+    parser.add_argument("--duration", type=float, default=300.0, help="demand window, s (default 300)")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as work:
+        config = RunConfig.cell(args.demand, args.penetration, 1, Path(work), args.duration)
+        core = ScenarioRun(config.scenario, Path(work) / "sumo")
+        api = core.sim._api
+        core.sim._api = Proxy(api, {"simulationStep": "SUMO step"},
+                              simulation=Proxy(api.simulation, {"getSubscriptionResults": "SUMO read, simulation"}),
+                              vehicle=Proxy(api.vehicle, {"getAllSubscriptionResults": "SUMO read, vehicles"}))
+        core.sim.vehicles = timed("vehicle records", core.sim.vehicles)
+        core._step_data = timed("step columns", core._step_data)
+        core.radar.scan = timed("radar", core.radar.scan)
+        collector = MetricsCollector(config.scenario.bridge.step_length, core.frame.merge_zone_length)
+        agents = DirectAgents(core, config.strategy_name, config.strategy)
+        observe, decide, advance = (timed("metrics", collector.observe_data), timed("decisions", agents.step),
+                                    timed("advance", core.advance))
+        steps, start = 0, time.perf_counter()
+        while not core.finished:
+            data = core.current
+            observe(data)
+            advance(*decide(data))
+            steps += 1
+        total = time.perf_counter() - start
+        core.close()
+    read = TIMES["SUMO read, simulation"] + TIMES["SUMO read, vehicles"]
+    sumo = TIMES["SUMO step"] + read
+    parts = {
+        "SUMO step": TIMES["SUMO step"],
+        "SUMO read": read,
+        "vehicle records": TIMES["vehicle records"] - TIMES["SUMO read, vehicles"],
+        "step columns": TIMES["step columns"] - TIMES["radar"],
+        "radar": TIMES["radar"],
+        "commands, V2V, counters": TIMES["advance"] - TIMES["SUMO step"] - TIMES["SUMO read, simulation"]
+        - TIMES["vehicle records"] - TIMES["step columns"],
+        "decisions": TIMES["decisions"],
+        "metrics": TIMES["metrics"],
+    }
+    parts["loop"] = total - sum(parts.values())
+    print(f"{steps} steps, {args.demand:g} veh/h, {args.penetration:.0%} CAVs, seed 1, {args.duration:g} s of demand")
+    print(f"{'part':>24} {'us/step':>9} {'share':>7}")
+    for name, seconds in parts.items():
+        print(f"{name:>24} {1e6 * seconds / steps:>9.1f} {seconds / total:>7.1%}")
+    print(f"{'direct step':>24} {1e6 * total / steps:>9.1f}")
+    print(f"direct step / (SUMO step + read) = {total / sumo:.2f}")
+
+
+if __name__ == "__main__":
+    main()
