@@ -29,21 +29,27 @@ from rampgame_observers.bag import BagWriter
 from rampgame_wire.node_main import run_node
 from rampgame_wire import protocol as p
 
-RECORDED = {
-    p.TOPIC_CLOCK: (Clock, "rosgraph_msgs/msg/Clock", p.CLOCK_QOS),
-    p.TOPIC_SCENARIO: (ScenarioInfo, "rampgame_msgs/msg/ScenarioInfo", p.LATCHED_QOS),
-    p.TOPIC_STEP: (StepInfo, "rampgame_msgs/msg/StepInfo", p.STEP_QOS),
-    p.TOPIC_LEGACY_STATES: (VehicleStates, "rampgame_msgs/msg/VehicleStates", p.STEP_QOS),
-    p.TOPIC_CAV_STATES: (VehicleStates, "rampgame_msgs/msg/VehicleStates", p.STEP_QOS),
-    p.TOPIC_RADAR: (RadarDetections, "rampgame_msgs/msg/RadarDetections", p.STEP_QOS),
-    p.TOPIC_COMMANDS: (CavCommands, "rampgame_msgs/msg/CavCommands", p.STEP_QOS),
-    p.TOPIC_INVITATIONS: (GameInvitations, "rampgame_msgs/msg/GameInvitations", p.STEP_QOS),
-    p.TOPIC_RESPONSES: (GameResponses, "rampgame_msgs/msg/GameResponses", p.STEP_QOS),
-    p.TOPIC_DECISIONS: (GameDecisions, "rampgame_msgs/msg/GameDecisions", p.STEP_QOS),
-    p.TOPIC_RUN_STATUS: (RunStatus, "rampgame_msgs/msg/RunStatus", p.STEP_QOS),
-    p.TOPIC_DRIVER_INPUT: (DriverInput, "rampgame_msgs/msg/DriverInput", p.INPUT_QOS),
-    p.TOPIC_MARKERS: (MarkerArray, "visualization_msgs/msg/MarkerArray", p.STEP_QOS),
-}
+
+def ros_type_name(message_type: type) -> str:
+    """A message class's ROS type name, as a bag records it (``rampgame_msgs/msg/StepInfo``)."""
+    return f"{message_type.__module__.split('.')[0]}/msg/{message_type.__name__}"
+
+
+RECORDED = {topic: (message_type, ros_type_name(message_type), qos) for topic, (message_type, qos) in {
+    p.TOPIC_CLOCK: (Clock, p.CLOCK_QOS),
+    p.TOPIC_SCENARIO: (ScenarioInfo, p.LATCHED_QOS),
+    p.TOPIC_STEP: (StepInfo, p.STEP_QOS),
+    p.TOPIC_LEGACY_STATES: (VehicleStates, p.STEP_QOS),
+    p.TOPIC_CAV_STATES: (VehicleStates, p.STEP_QOS),
+    p.TOPIC_RADAR: (RadarDetections, p.STEP_QOS),
+    p.TOPIC_COMMANDS: (CavCommands, p.STEP_QOS),
+    p.TOPIC_INVITATIONS: (GameInvitations, p.STEP_QOS),
+    p.TOPIC_RESPONSES: (GameResponses, p.STEP_QOS),
+    p.TOPIC_DECISIONS: (GameDecisions, p.STEP_QOS),
+    p.TOPIC_RUN_STATUS: (RunStatus, p.STEP_QOS),
+    p.TOPIC_DRIVER_INPUT: (DriverInput, p.INPUT_QOS),
+    p.TOPIC_MARKERS: (MarkerArray, p.STEP_QOS),
+}.items()}  # (message class, its type name in a bag, QoS) per recorded topic
 
 
 # the bridge's topics published exactly once per step: their counts say which steps the bag holds
