@@ -12,9 +12,10 @@ RUN apt-get update \
        tmux iproute2 \
     && rm -rf /var/lib/apt/lists/*
 
-# SUMO and rosbags at the versions pinned in requirements.lock
+# SUMO, rosbags and the learning environment's PettingZoo at the versions pinned in requirements.lock
 RUN pip3 install --no-cache-dir --break-system-packages \
-       eclipse-sumo==1.28.0 libsumo==1.28.0 sumolib==1.28.0 traci==1.28.0 rosbags==0.11.9
+       eclipse-sumo==1.28.0 libsumo==1.28.0 sumolib==1.28.0 traci==1.28.0 rosbags==0.11.9 \
+       pettingzoo==1.27.0 gymnasium==1.3.0 farama-notifications==0.0.6
 
 WORKDIR /rampgame
 COPY . /rampgame

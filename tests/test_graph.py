@@ -19,6 +19,7 @@ from rampgame_bringup.direct import DirectAgents, run_direct
 from sumo_bridge.metrics import MetricsCollector
 from rampgame_fuel import FuelModel
 from rampgame_cav.fleet_node import CavFleetNode
+from learning_helpers import random_policy
 from ros_helpers import spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
 from sumo_bridge.scenario_run import ScenarioRun
@@ -49,10 +50,10 @@ class Watcher(Node):
                 self.roles_per_pair_step.setdefault((msg.step, frozenset((d.ego, d.competitor))), []).append(d.role)
 
 
-def _in_process(ros_context, scenario: ScenarioConfig, out):
+def _in_process(ros_context, scenario: ScenarioConfig, out, strategy: str = "game_theory"):
     executor = EventsExecutor(context=ros_context)
     bridge = SumoBridgeNode(context=ros_context, parameter_overrides=_params(scenario, out))
-    fleet = CavFleetNode(context=ros_context)
+    fleet = CavFleetNode(context=ros_context, parameter_overrides=[Parameter("strategy_name", value=strategy)])
     watcher = Watcher(ros_context)
     for node in (bridge, fleet, watcher):
         executor.add_node(node)
@@ -66,10 +67,10 @@ def _in_process(ros_context, scenario: ScenarioConfig, out):
     return bridge, watcher
 
 
-def _direct(scenario: ScenarioConfig, out) -> tuple[ScenarioRun, MetricsCollector]:
+def _direct(scenario: ScenarioConfig, out, strategy: str = "game_theory") -> tuple[ScenarioRun, MetricsCollector]:
     core = ScenarioRun(scenario, out)
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
-    run_direct(core, DirectAgents(core), collector.observe_data)
+    run_direct(core, DirectAgents(core, strategy), collector.observe_data)
     core.close()
     return core, collector
 
@@ -106,6 +107,18 @@ def test_direct_mode_equals_the_dds_graph(ros_context, tmp_path):
     moves = FuelModel.load()
     assert bridge.metrics.result(moves) == collector.result(moves)
     assert vars(bridge.core.counters) == vars(core.counters)
+    assert _trips(tmp_path / "dds" / "tripinfo.xml") == _trips(tmp_path / "direct" / "tripinfo.xml")
+
+
+def test_a_trained_policy_gives_the_same_metrics_in_direct_mode_and_in_the_dds_graph(ros_context, tmp_path):
+    policy = f"policy:{random_policy(tmp_path / 'policy.npz', seed=7)}"
+    scenario = SIXTY_SECONDS.replace("demand", penetration=0.7, flow_veh_per_h=3400.0)
+    bridge, _ = _in_process(ros_context, scenario, tmp_path / "dds", policy)
+    core, collector = _direct(scenario, tmp_path / "direct", policy)
+    moves = FuelModel.load()
+    assert bridge.metrics.result(moves) == collector.result(moves)
+    assert vars(bridge.core.counters) == vars(core.counters)
+    assert core.counters.controlled_steps > 10000 and core.counters.fallback_steps == 0
     assert _trips(tmp_path / "dds" / "tripinfo.xml") == _trips(tmp_path / "direct" / "tripinfo.xml")
 
 

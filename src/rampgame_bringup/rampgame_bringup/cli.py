@@ -7,6 +7,7 @@ allowed range; nothing is written).
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import os
 import sys
 from pathlib import Path
@@ -23,8 +24,8 @@ def _add_run_arguments(parser: argparse.ArgumentParser, mode: str = "ros") -> No
     parser.add_argument("--duration", type=float, default=1800.0, help="demand window, s (default 1800)")
     parser.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
     parser.add_argument("--strategy", default="game_theory", help="strategy: game_theory, fifo, the preset "
-                        "game_theory_eco (game_theory with strategy.eco_weight 1) or package.module:Class "
-                        "(default game_theory)")
+                        "game_theory_eco (game_theory with strategy.eco_weight 1), policy:FILE (a policy trained "
+                        "with rampgame train) or package.module:Class (default game_theory)")
     parser.add_argument("--strategy-config", type=Path, help="strategy parameter YAML (default: the paper's "
                         "Table 3 and docs/algorithm.md)")
     parser.add_argument("--fleets", type=int, default=1, help="cav_fleet nodes (partitions) in ros mode (default 1)")
@@ -104,6 +105,37 @@ def _sweep(args: argparse.Namespace) -> int:
         print(f"rampgame: run d={r['demand']:g} p={r['penetration']:g} s={int(r['seed'])} failed "
               f"({r['status']}), log: {r['run_dir']}/run.log", file=sys.stderr)
     return 1 if failed else 0
+
+
+def _train(args: argparse.Namespace) -> int:
+    from rampgame_bringup.merging_env import EnvConfig
+    from rampgame_bringup.training import TrainConfig, train
+
+    if args.jobs < 1:
+        raise ValueError(f"--jobs must be >= 1, got {args.jobs}")
+    if args.out.suffix != ".npz":
+        raise ValueError(f"--out must name a .npz policy file, got {str(args.out)!r}")
+    scenario = ScenarioConfig.from_yaml(args.config) if args.config else ScenarioConfig()
+    strategy = StrategyConfig.from_yaml(args.strategy_config) if args.strategy_config else StrategyConfig()
+    env = EnvConfig(demand=args.demand, duration=args.duration, end_time=args.end_time, scenario=scenario,
+                    strategy=strategy)
+    config = TrainConfig(seed=args.seed, generations=args.generations, population=args.population, elite=args.elite,
+                         hidden=args.hidden, penetrations=args.penetrations, env=env)
+    for penetration in config.penetrations:  # every episode's scenario checked before the search starts
+        dataclasses.replace(env, penetration=penetration).scenario_for(args.seed)
+    args.out.parent.mkdir(parents=True, exist_ok=True)
+    network = train(config, args.jobs, args.out.with_suffix(".csv"))
+    network.provenance["command"] = (
+        f"rampgame train --out {args.out} --seed {args.seed} --generations {args.generations} --population "
+        f"{args.population} --elite {args.elite} --hidden {','.join(map(str, args.hidden))} --demand {args.demand:g} "
+        f"--penetrations {','.join(f'{p:g}' for p in args.penetrations)} --duration {args.duration:g} "
+        f"--end-time {args.end_time:g}"
+        + (f" --config {args.config}" if args.config else "")
+        + (f" --strategy-config {args.strategy_config}" if args.strategy_config else ""))
+    network.save(args.out)
+    print(f"policy written to {args.out} (history: {args.out.with_suffix('.csv')}); run it with "
+          f"--strategy policy:{args.out}")
+    return 0
 
 
 def _sensitivity(args: argparse.Namespace) -> int:
@@ -260,6 +292,34 @@ def build_parser() -> argparse.ArgumentParser:
                        "effects.json, tornado.png, sensitivity.md; finished runs are kept")
     _add_run_arguments(study, mode="direct")
     study.set_defaults(handler=_sensitivity)
+
+    from rampgame_bringup.training import TRAINING_DURATION, TRAINING_END_TIME, TrainConfig
+
+    learn = sub.add_parser("train", help="train a policy for --strategy policy:FILE with the cross-entropy method "
+                           "on the PettingZoo environment (docs/learning.md)")
+    learn.add_argument("--out", type=Path, required=True, help="the policy file to write (.npz; the per-generation "
+                       "history beside it as .csv)")
+    learn.add_argument("--seed", type=int, default=TrainConfig.seed,
+                       help=f"the search's seed (default {TrainConfig.seed})")
+    learn.add_argument("--generations", type=int, default=TrainConfig.generations,
+                       help=f"generations (default {TrainConfig.generations})")
+    learn.add_argument("--population", type=int, default=TrainConfig.population,
+                       help=f"candidates per generation (default {TrainConfig.population})")
+    learn.add_argument("--elite", type=int, default=TrainConfig.elite,
+                       help=f"the best candidates the next mean is made of (default {TrainConfig.elite})")
+    learn.add_argument("--hidden", type=_ints, default=TrainConfig.hidden, help="hidden layer widths, comma-separated "
+                       f"(default {','.join(map(str, TrainConfig.hidden))})")
+    learn.add_argument("--demand", type=float, default=3400.0, help="the episodes' demand, veh/h (default 3400)")
+    learn.add_argument("--penetrations", type=_floats, default=TrainConfig.penetrations, help="one episode per CAV "
+                       f"share per candidate (default {','.join(f'{p:g}' for p in TrainConfig.penetrations)})")
+    learn.add_argument("--duration", type=float, default=TRAINING_DURATION,
+                       help=f"the episodes' demand window, s (default {TRAINING_DURATION:g})")
+    learn.add_argument("--end-time", type=float, default=TRAINING_END_TIME, help="an episode ends at this "
+                       f"simulated time at the latest, s (0: when the network is empty; default {TRAINING_END_TIME:g})")
+    learn.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
+    learn.add_argument("--strategy-config", type=Path, help="strategy parameter YAML: the safety filter's")
+    learn.add_argument("--jobs", type=int, default=os.cpu_count() or 1, help="parallel episodes (default: cores)")
+    learn.set_defaults(handler=_train)
 
     launch = sub.add_parser("launch", help="start a run's ROS graph again from its specification (the graph.json "
                             "rampgame run --mode ros writes): one process per node, or composed")

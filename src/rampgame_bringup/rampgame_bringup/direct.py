@@ -14,9 +14,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 
 from rampgame_cav.lockstep import V2VMailbox
-from rampgame_cav.runtime import AgentHost
+from rampgame_cav.runtime import AgentHost, AgentStep
 from rampgame_cav.strategy import Geometry, StrategyConfig
-from rampgame_cav.strategy.batch import CavRows, RadarRows
+from rampgame_cav.strategy.batch import CavRows, Inbox, RadarRows
 from rampgame_wire.conversions import radar_targets
 from rampgame_wire.records import Command, StepData
 
@@ -24,23 +24,19 @@ if TYPE_CHECKING:
     from sumo_bridge.scenario_run import ScenarioRun
 
 
-class DirectAgents:
-    """Every CAV's agent, driven from StepData in-process (``batched``: see :class:`AgentHost`), with the fleets'
-    V2V mailbox (:class:`~rampgame_cav.lockstep.V2VMailbox`)."""
+class DirectChannel:
+    """The agents' side of the lockstep in-process: a step's CAV rows, radar rows and delivered V2V from its
+    StepData, and their commands and V2V declarations back, with the fleets' V2V mailbox
+    (:class:`~rampgame_cav.lockstep.V2VMailbox`)."""
 
-    def __init__(self, core: ScenarioRun, strategy: str = "game_theory",
-                 strategy_config: StrategyConfig | None = None, batched: bool = True) -> None:
-        self.core = core
+    def __init__(self, core: ScenarioRun) -> None:
         frame = core.frame
         self.geometry = Geometry(frame.merge_zone_length, frame.mainline_lanes, core.scenario.bridge.step_length,
                                  frame.mainline_entry_s)
-        self.host = AgentHost(strategy, strategy_config or StrategyConfig(), self.geometry, batched)
         self.mailbox = V2VMailbox()
 
-    def step(self, data: StepData) -> tuple[list[Command], list[tuple[str, str, int]]]:
-        """Every active CAV's command for ``data.step`` and the V2V they declare."""
-        for vehicle_id in data.left:
-            self.host.forget(vehicle_id)
+    def inputs(self, data: StepData) -> tuple[CavRows, RadarRows, Inbox]:
+        """The active CAVs' own states, their radar returns and the V2V delivered to each at ``data.step``."""
         inbox = self.mailbox.collect([(d.recipient, d.sender, d.kind, d.sent_step) for d in data.deliveries])
         self.mailbox.forget_before(data.step)  # the messages the channel dropped are never delivered
         index = data.index
@@ -50,13 +46,35 @@ class DirectAgents:
         r = data.radar
         track_id, lane, length = radar_targets(data)
         radar = RadarRows(r.first, r.count, track_id, lane, r.distance, r.range_rate, length)
+        return cavs, radar, {k: tuple(v) for k, v in inbox.items()}
+
+    def outputs(self, step: int, agents: list[AgentStep]) -> tuple[list[Command], list[tuple[str, str, int]]]:
+        """The commands of ``agents`` for ``step`` and the V2V they declare (posted to the mailbox)."""
         commands, declared = [], []
-        for agent in self.host.step(data.step, cavs, radar, {k: tuple(v) for k, v in inbox.items()}):
-            commands.append(agent.command(data.step))
+        for agent in agents:
+            commands.append(agent.command(step))
             for m in agent.sent:
-                self.mailbox.put((m.recipient, m.sender, int(m.kind), data.step), m)
+                self.mailbox.put((m.recipient, m.sender, int(m.kind), step), m)
                 declared.append((m.sender, m.recipient, int(m.kind)))
         return commands, declared
+
+
+class DirectAgents:
+    """Every CAV's agent, driven from StepData in-process (``batched``: see :class:`AgentHost`)."""
+
+    def __init__(self, core: ScenarioRun, strategy: str = "game_theory",
+                 strategy_config: StrategyConfig | None = None, batched: bool = True) -> None:
+        self.core = core
+        self.channel = DirectChannel(core)
+        self.geometry = self.channel.geometry
+        self.host = AgentHost(strategy, strategy_config or StrategyConfig(), self.geometry, batched)
+
+    def step(self, data: StepData) -> tuple[list[Command], list[tuple[str, str, int]]]:
+        """Every active CAV's command for ``data.step`` and the V2V they declare."""
+        for vehicle_id in data.left:
+            self.host.forget(vehicle_id)
+        cavs, radar, inbox = self.channel.inputs(data)
+        return self.channel.outputs(data.step, self.host.step(data.step, cavs, radar, inbox))
 
 
 def run_direct(core: ScenarioRun, agents: DirectAgents, observe: Callable[[StepData], None] | None = None) -> None:

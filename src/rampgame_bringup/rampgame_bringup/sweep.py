@@ -31,6 +31,7 @@ from rampgame_bringup.fresh_process import start_run
 from rampgame_bringup.overrides import Variant, apply
 from rampgame_bringup.results import VARIANTS_FILE, row_of, write_csv
 from rampgame_bringup.runner import RunConfig
+from rampgame_cav.strategy.registry import strategy_folder
 
 
 CLUSTER_CONNECT_TIMEOUT_S = 10  # s to reach the scheduler
@@ -85,7 +86,7 @@ class SweepSpec:
         ``vNNN`` (the variant's index) when there are several variants."""
         folder = self.out / "runs"
         if len(self.bases) > 1:
-            folder /= cell.strategy or "no_cavs"
+            folder /= strategy_folder(cell.strategy) if cell.strategy else "no_cavs"
         if len(self.variants) > 1:
             folder /= f"v{cell.variant:03d}"
         return folder / f"d{cell.demand:g}_p{cell.penetration:g}_s{cell.seed}"

@@ -41,7 +41,8 @@ class CavFleetNode(Node):
     def __init__(self, name: str = "cav_fleet", **kwargs) -> None:
         super().__init__(name, **kwargs)
         self.declare_parameter("strategy_name", "game_theory", ParameterDescriptor(
-            description="the merging strategy: a built-in name or package.module:Class"))
+            description="the merging strategy: a built-in name, policy:FILE (a trained policy) or "
+                        "package.module:Class"))
         strategy_parameters = declare_config_parameters(self, "strategy", StrategyConfig())
         self.declare_parameter("partition_index", 0)
         self.declare_parameter("partition_count", 1)

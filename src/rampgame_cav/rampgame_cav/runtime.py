@@ -27,6 +27,18 @@ class AgentStep:
     decision: Decision
     sent: list[V2VMessage]  # as they will be delivered (sender state of this step)
 
+    @classmethod
+    def stamped(cls, step: int, cavs: CavRows, i: int, decision: Decision) -> "AgentStep":
+        """CAV i's decision at ``step`` with its outgoing V2V stamped with its state of that step."""
+        vehicle_id = cavs.vehicle_id[i]
+        sent = []
+        if decision.outgoing:
+            s, speed, acceleration = float(cavs.s[i]), float(cavs.speed[i]), float(cavs.acceleration[i])
+            length, origin, lane = float(cavs.length[i]), Origin(int(cavs.origin[i])), int(cavs.lane[i])
+            sent = [V2VMessage(out.kind, vehicle_id, out.recipient, step, s, speed, acceleration, length,
+                               origin, lane, out.cost_lead, out.cost_follow) for out in decision.outgoing]
+        return cls(vehicle_id, decision, sent)
+
     def command(self, step: int) -> Command:
         """The decision as the command the bridge applies at ``step``."""
         d = self.decision
@@ -44,17 +56,8 @@ class AgentHost:
 
     def step(self, step: int, cavs: CavRows, radar: RadarRows, inbox: Inbox) -> list[AgentStep]:
         """Decide step ``step`` for every CAV of ``cavs`` and stamp their outgoing V2V with their states."""
-        result = []
-        for i, decision in enumerate(self._decider.decide(step, cavs, radar, inbox)):
-            vehicle_id = cavs.vehicle_id[i]
-            sent = []
-            if decision.outgoing:
-                s, speed, acceleration = float(cavs.s[i]), float(cavs.speed[i]), float(cavs.acceleration[i])
-                length, origin, lane = float(cavs.length[i]), Origin(int(cavs.origin[i])), int(cavs.lane[i])
-                sent = [V2VMessage(out.kind, vehicle_id, out.recipient, step, s, speed, acceleration, length,
-                                   origin, lane, out.cost_lead, out.cost_follow) for out in decision.outgoing]
-            result.append(AgentStep(vehicle_id, decision, sent))
-        return result
+        return [AgentStep.stamped(step, cavs, i, decision)
+                for i, decision in enumerate(self._decider.decide(step, cavs, radar, inbox))]
 
     def forget(self, vehicle_id: str) -> None:
         """Drop a CAV that left the network."""

@@ -110,6 +110,7 @@ class ScenarioRun:
         self._signalling: set[str] = set()            # controlled CAVs whose merge wish SUMO shows
         self._held: dict[str, tuple[int, float, bool]] = {}  # vehicle -> (lane, end speed, lane change asked)
         self._seen_collisions: set[tuple[str, str]] = set()
+        self.collided: tuple[str, ...] = ()  # the vehicles of the collisions first seen in the last step
         self._samples: dict[str, VehicleSample] = {}
         self.human_vehicle = scenario.bridge.human_vehicle
         self._driver_input: DriverInput | None = None  # SUMO drives the human's vehicle until the first input
@@ -284,9 +285,11 @@ class ScenarioRun:
         c = self.counters
         c.inserted += len(counts.departed)
         c.arrived += len(counts.arrived)
+        self.collided = ()
         for pair in counts.collisions:
             if pair not in self._seen_collisions:
                 self._seen_collisions.add(pair)
+                self.collided += pair
                 c.collisions += 1
                 c.cav_collisions += any(v in self._cav_ids for v in pair)
         c.teleports += len(counts.teleported)

@@ -1,7 +1,7 @@
 """Merging strategies by name: the built-in ones, presets of them, or any class by import path.
 
-Plug in another strategy by name (``"game_theory"``, ``"fifo"``) or by import path
-(``"my_package.my_module:MyStrategy"``, a class taking a :class:`StrategyConfig`) without
+Plug in another strategy by name (``"game_theory"``, ``"fifo"``), a trained policy (``"policy:FILE"``) or by
+import path (``"my_package.my_module:MyStrategy"``, a class taking a :class:`StrategyConfig`) without
 touching the nodes or the bridge. A preset (``"game_theory_eco"``) is a built-in strategy with
 some of its parameters set, so a sweep can put it beside the others by name.
 """
@@ -10,11 +10,14 @@ from __future__ import annotations
 
 import dataclasses
 import importlib
+import re
+from pathlib import PurePath
 
 from rampgame_cav.strategy.fifo import FifoStrategy
 from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_cav.strategy.game_theory import GameTheoryStrategy
+from rampgame_cav.strategy.policy import POLICY_PREFIX, policy_factory
 
 BUILTIN_STRATEGIES: dict[str, StrategyFactory] = {GameTheoryStrategy.name: GameTheoryStrategy,
                                                   FifoStrategy.name: FifoStrategy}
@@ -35,10 +38,12 @@ def strategy_factory(name: str) -> StrategyFactory:
     """The factory of a built-in strategy, or of ``"module:Class"``; ``ValueError`` if unknown."""
     if name in BUILTIN_STRATEGIES:
         return BUILTIN_STRATEGIES[name]
+    if name.startswith(POLICY_PREFIX):
+        return policy_factory(name)
     module_name, _, class_name = name.partition(":")
     if not class_name:
-        raise ValueError(f"unknown strategy {name!r}: use one of {sorted(BUILTIN_STRATEGIES)} "
-                         f"or 'package.module:Class'")
+        raise ValueError(f"unknown strategy {name!r}: use one of {sorted(BUILTIN_STRATEGIES)}, "
+                         f"'{POLICY_PREFIX}FILE' (a trained policy) or 'package.module:Class'")
     try:
         factory = getattr(importlib.import_module(module_name), class_name)
     except (ImportError, AttributeError) as error:
@@ -46,3 +51,11 @@ def strategy_factory(name: str) -> StrategyFactory:
     if not callable(getattr(factory, "decide", None)):
         raise ValueError(f"strategy {name!r} has no decide(observation) method")
     return factory
+
+
+def strategy_folder(name: str) -> str:
+    """A folder name for a strategy's runs: ``policy-STEM`` for ``policy:DIR/STEM.npz``, any other name with
+    each character a file name should not hold replaced by ``_``."""
+    if name.startswith(POLICY_PREFIX):
+        name = "policy-" + PurePath(name[len(POLICY_PREFIX):]).stem
+    return re.sub(r"[^A-Za-z0-9_.-]", "_", name)

@@ -1,0 +1,191 @@
+"""The merging scenario as a PettingZoo ParallelEnv: one agent per active CAV, over direct mode (no DDS).
+
+Each agent is a CAV while it is in the network: it joins at the step it enters and ends (``terminated``) at the
+step it leaves; the episode ends when the scenario run does (the demand served and the network empty, or
+``end_time``), the CAVs still in it ``truncated``. SUMO drives the humans as in every run; radar, the V2V
+channel and the bridge's checks are direct mode's. An agent observes the vector of
+:mod:`rampgame_cav.strategy.features` and acts with ``[acceleration m/s^2, merge request]``; its action goes
+through :class:`~rampgame_cav.strategy.policy.PolicyStrategy`'s safety filter, the code ``--strategy
+policy:FILE`` runs, so a policy trained here drives the same way in a sweep and in the ROS graph. Steps in which
+no CAV is active are simulated without returning. Rewards: :mod:`rampgame_bringup.reward`. A seed gives the
+same episode bit for bit.
+"""
+
+from __future__ import annotations
+
+import functools
+import shutil
+import tempfile
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from gymnasium import spaces
+from pettingzoo import ParallelEnv
+
+from rampgame_bringup.direct import DirectChannel
+from rampgame_bringup.reward import RewardConfig, step_rewards
+from rampgame_bringup.runner import RunConfig
+from rampgame_cav.runtime import AgentStep
+from rampgame_cav.strategy import Observation, StrategyConfig
+from rampgame_cav.strategy.batch import detections_of, ego_of
+from rampgame_cav.strategy.features import FEATURE_SIZE
+from rampgame_cav.strategy.policy import Perception, PolicyStrategy
+from rampgame_fuel import FuelModel
+from rampgame_wire.records import StepData
+from sumo_bridge.demand import departures
+from sumo_bridge.scenario import ScenarioConfig
+
+OBSERVATION_BOUND = 3.0  # every entry of the observation vector lies in [-3, 3] (features.py clips them)
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """An episode: the scenario at one cell of the grid, the CAVs' strategy parameters and the reward."""
+
+    demand: float = 3400.0             # veh/h
+    penetration: float = 0.7           # CAV share
+    seed: int = 1                      # the default seed of reset()
+    duration: float = 120.0            # s of demand
+    end_time: float = 0.0              # s; 0: until the network is empty
+    scenario: ScenarioConfig = field(default_factory=ScenarioConfig)
+    strategy: StrategyConfig = field(default_factory=StrategyConfig)
+    reward: RewardConfig = field(default_factory=RewardConfig)
+
+    def scenario_for(self, seed: int) -> ScenarioConfig:
+        """The scenario of the episode with ``seed`` (checked as every run's)."""
+        run = RunConfig.cell(self.demand, self.penetration, seed, Path("."), self.duration,
+                             self.scenario.replace("bridge", end_time=self.end_time), strategy=self.strategy)
+        run.validate()
+        return run.scenario
+
+
+class MergingEnv(ParallelEnv):
+    """Cooperative on-ramp merging, one agent per CAV (PettingZoo parallel API)."""
+
+    metadata = {"name": "rampgame_merging_v0", "render_modes": []}
+
+    def __init__(self, config: EnvConfig | None = None, observe: Callable[[StepData], None] | None = None) -> None:
+        """``observe`` sees every step's data, as in :func:`~rampgame_bringup.direct.run_direct` (metrics)."""
+        self.config = config or EnvConfig()
+        self._observe = observe
+        self._fuel = FuelModel.load()
+        self._core = None
+        self._work_dir: Path | None = None
+        self._set_possible_agents(self.config.seed)
+        self.agents: list[str] = []
+        strategy = self.config.strategy
+        self._action_space = spaces.Box(np.array([strategy.accel_min, -1.0]), np.array([strategy.accel_max, 1.0]),
+                                        dtype=np.float64)
+        self._observation_space = spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND, (FEATURE_SIZE,), np.float64)
+
+    @functools.lru_cache(maxsize=None)
+    def observation_space(self, agent: str) -> spaces.Box:
+        """Every agent's: the observation vector (docs/learning.md)."""
+        return self._observation_space
+
+    @functools.lru_cache(maxsize=None)
+    def action_space(self, agent: str) -> spaces.Box:
+        """Every agent's: acceleration in the vehicle's range, merge request in [-1, 1] (> 0: request)."""
+        return self._action_space
+
+    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
+        """Start an episode (``seed``: the scenario's, default the configuration's): the first step with a CAV."""
+        from sumo_bridge.scenario_run import ScenarioRun  # SUMO only once an episode starts
+
+        self.close()
+        seed = self.config.seed if seed is None else int(seed)
+        self._set_possible_agents(seed)
+        self._work_dir = Path(tempfile.mkdtemp(prefix="rampgame_env_"))
+        self._core = ScenarioRun(self.config.scenario_for(seed), self._work_dir / "sumo")
+        self._channel = DirectChannel(self._core)
+        self._strategies: dict[str, PolicyStrategy] = {}
+        self._pending: dict[str, Perception] = {}
+        self._vectors: dict[str, np.ndarray] = {}
+        if self._observe is not None:
+            self._observe(self._core.current)
+        self._skip_to_an_agent()
+        return self._observations(self.agents), {a: {} for a in self.agents}
+
+    def step(self, actions: dict[str, np.ndarray]) -> tuple[dict, dict, dict, dict, dict]:
+        """Apply every active CAV's action through the filter, simulate until a CAV must act again (or the end)."""
+        core = self._core
+        if core is None or not self.agents:
+            raise ValueError("the episode is over (or was never started): call reset()")
+        missing = [a for a in self.agents if a not in actions]
+        if missing:
+            raise ValueError(f"no action for active agents {missing}")
+        data = core.current
+        cavs, step = self._rows, data.step
+        agents = [AgentStep.stamped(step, cavs, i, self._strategies[v].act(self._pending[v], np.asarray(actions[v])))
+                  for i, v in enumerate(cavs.vehicle_id)]
+        before = self.agents
+        self._advance(*self._channel.outputs(step, agents))
+        rewards = step_rewards(self.config.reward, self._fuel, core.current, before, core.collided,
+                               self.config.scenario.bridge.step_length)
+        self._skip_to_an_agent()
+        present, finished = set(core.current.active_cavs), core.finished
+        terminations = {a: a not in present for a in before}  # it left the network
+        truncations = {a: a in present and finished for a in before}  # the run ended with it still in it
+        joined = [a for a in self.agents if a not in rewards]
+        for table, value in ((rewards, 0.0), (terminations, False), (truncations, False)):
+            table.update(dict.fromkeys(joined, value))
+        observations = self._observations([*before, *joined])
+        return observations, rewards, terminations, truncations, {a: {} for a in observations}
+
+    def close(self) -> None:
+        """End the episode's simulation and remove its files."""
+        if self._core is not None:
+            self._core.close()
+            self._core = None
+        if self._work_dir is not None:
+            shutil.rmtree(self._work_dir, ignore_errors=True)
+            self._work_dir = None
+        self.agents = []
+
+    @property
+    def counters(self):
+        """The running episode's health figures (collisions, teleports, ...)."""
+        return self._core.counters
+
+    # -- internals ----------------------------------------------------------------------
+    def _set_possible_agents(self, seed: int) -> None:
+        scenario = self.config.scenario_for(seed)
+        self.possible_agents = [d.vehicle_id for d in departures(scenario.demand, scenario.network.geometry
+                                                                 .mainline_lanes) if d.is_cav]
+
+    def _advance(self, commands, declared) -> None:
+        self._core.advance(commands, declared)
+        if self._observe is not None:
+            self._observe(self._core.current)
+
+    def _skip_to_an_agent(self) -> None:
+        """Perceive the current step's CAVs; while there are none, simulate on (until the run ends)."""
+        core = self._core
+        while True:
+            data = core.current
+            for vehicle_id in data.left:
+                self._strategies.pop(vehicle_id, None)
+            if core.finished:
+                self.agents = []
+                return
+            cavs, radar, inbox = self._channel.inputs(data)
+            if cavs.vehicle_id:
+                break
+            self._advance([], [])
+        self._rows, self._pending = cavs, {}
+        geometry, config = self._channel.geometry, self.config.strategy
+        for i, vehicle_id in enumerate(cavs.vehicle_id):
+            strategy = self._strategies.get(vehicle_id)
+            if strategy is None:
+                strategy = self._strategies[vehicle_id] = PolicyStrategy(config)
+            perception = strategy.perceive(Observation(data.step, ego_of(cavs, i), detections_of(radar, i),
+                                                       inbox.get(vehicle_id, ()), geometry))
+            self._pending[vehicle_id] = perception
+            self._vectors[vehicle_id] = perception.vector
+        self.agents = list(cavs.vehicle_id)
+
+    def _observations(self, agents: list[str]) -> dict[str, np.ndarray]:
+        """The newest vector of each agent (a CAV that left keeps its last one)."""
+        return {a: self._vectors[a] for a in agents}
