@@ -132,6 +132,9 @@ class MergingEnv(ParallelEnv):
         for table, value in ((rewards, 0.0), (terminations, False), (truncations, False)):
             table.update(dict.fromkeys(joined, value))
         observations = self._observations([*before, *joined])
+        for agent in before:  # an agent that ended has had its last observation
+            if terminations[agent] or truncations[agent]:
+                del self._vectors[agent]
         return observations, rewards, terminations, truncations, {a: {} for a in observations}
 
     def close(self) -> None:

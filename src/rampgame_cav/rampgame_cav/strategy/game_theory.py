@@ -55,9 +55,13 @@ class GameTheoryStrategy:
 
     def decide(self, observation: Observation) -> Decision:
         """Run modules 1-6 for one step: the command, the V2V to send and the games played."""
+        return self.decide_tracked(observation, self.tracked(observation))
+
+    def tracked(self, observation: Observation) -> tuple[Detection, ...]:
+        """This step's radar returns through the track memory: the returns, then the coasted tracks."""
         if self.tracks is None:
             self.tracks = TrackMemory(self.config.track_coast_steps, observation.geometry.step_length)
-        return self.decide_tracked(observation, self.tracks.update(observation.step, observation.detections))
+        return self.tracks.update(observation.step, observation.detections)
 
     def decide_tracked(self, observation: Observation, detections: tuple[Detection, ...]) -> Decision:
         """:meth:`decide` once the radar returns went through the track memory: ``detections`` are

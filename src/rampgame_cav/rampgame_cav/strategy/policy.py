@@ -35,7 +35,6 @@ from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_cav.strategy.model import Decision, Detection, EgoState, Geometry, Observation, OutgoingV2V
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.players import PlayerKind
-from rampgame_cav.strategy.tracking import TrackMemory
 from rampgame_wire.enums import V2VKind
 
 POLICY_PREFIX = "policy:"
@@ -81,9 +80,7 @@ class PolicyStrategy(GameTheoryStrategy):
     def perceive(self, observation: Observation) -> Perception:
         """Update the track memory and the V2V bookkeeping with this step's inputs; the observation vector."""
         cfg, ego, geometry = self.config, observation.ego, observation.geometry
-        if self.tracks is None:
-            self.tracks = TrackMemory(cfg.track_coast_steps, geometry.step_length)
-        tracks = self.tracks.update(observation.step, observation.detections)
+        tracks = self.tracked(observation)
         self.observe(observation.step, ego.lane, observation.v2v)
         follow = clamp_acceleration(cfg, self._lane_acceleration(ego, tracks, ego.lane))
         zone_end = stop_before_acceleration(cfg, ego.speed, geometry.merge_zone_length - ego.s) \
