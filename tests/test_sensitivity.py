@@ -4,12 +4,13 @@ from __future__ import annotations
 
 import csv
 import json
+import subprocess
 
 import numpy as np
 import pytest
 
 from rampgame_bringup.cli import default_factors_file, main
-from rampgame_bringup.sensitivity import Factor, analyse, baseline_part, design, load_factors, variants_of
+from rampgame_bringup.sensitivity import RESPONSES, Factor, analyse, baseline_part, design, load_factors, variants_of
 
 
 def test_a_factor_maps_a_point_to_its_parameter_value():
@@ -46,7 +47,9 @@ def test_bad_factor_files_are_refused(tmp_path):
                            "must be below"),
                           ("factors: [{key: a, low: 1, high: 2}, {key: b, low: 1, high: 2, why: y}]\n", "each factor"),
                           ("factors: [{key: a, low: 1, high: 2, why: x}, {key: a, low: 1, high: 2, why: y}]\n",
-                           "twice")):
+                           "twice"),
+                          ("factors: [{key: a, low: 1, high: 2, why: x, placebo: true}, "
+                           "{key: b, low: 1, high: 2, why: y, placebo: true}]\n", "more than one factor")):
         path.write_text(text)
         with pytest.raises(ValueError, match=message):
             load_factors(path)
@@ -71,7 +74,7 @@ def test_morris_effects_of_a_known_model():
     factors = [Factor(f"x{i}", 0.0, 1.0, "") for i in (1, 2, 3)]
     points = design(factors, trajectories=6, levels=4, seed=3)
     y = 6 * points[:, 0] - 2 * points[:, 1]
-    effects = analyse(factors, points, np.column_stack([y] * 6), levels=4, seed=3)
+    effects = analyse(factors, points, np.column_stack([y] * len(RESPONSES)), levels=4, seed=3)
     first = {e["factor"]: e for e in effects["ramp_gain_30_pct"]}
     assert first["x1"]["mu_star"] == pytest.approx(6.0) and first["x1"]["mu"] == pytest.approx(6.0)
     assert first["x2"]["mu_star"] == pytest.approx(2.0) and first["x2"]["mu"] == pytest.approx(-2.0)
@@ -96,9 +99,45 @@ def test_a_small_study_runs_through_the_sweep(tmp_path):
         assert len(list(csv.DictReader(open(out / f"trajectory_{t}" / "cavs" / "results.csv")))) == 9
     effects = json.loads((out / "effects.json").read_text())
     assert set(effects) == {"baseline_ramp_speed_mps", "ramp_gain_30_pct", "ramp_gain_70_pct",
-                            "mainline_gain_30_pct", "mainline_gain_70_pct", "ramp_fuel_reduction_100_pct"}
+                            "mainline_gain_30_pct", "mainline_gain_70_pct", "ramp_fuel_reduction_100_pct",
+                            "baseline_ramp_fuel_g_per_mile", "ramp_fuel_100_g_per_mile"}
+    # the fuel levels are the runs' own: the reduction is made of them
+    for row in rows:
+        fuel0, fuel100 = float(row["baseline_ramp_fuel_g_per_mile"]), float(row["ramp_fuel_100_g_per_mile"])
+        assert 30.0 < fuel0 < 400.0 and 30.0 < fuel100 < 400.0
+        assert float(row["ramp_fuel_reduction_100_pct"]) == pytest.approx(100.0 * (1.0 - fuel100 / fuel0), abs=1e-3)
     # the baseline cannot depend on a CAV-side input
     baseline = {e["factor"]: e for e in effects["baseline_ramp_speed_mps"]}
     assert baseline["strategy.comfortable_decel"]["mu_star"] == 0.0
     assert (out / "tornado.png").stat().st_size > 10_000
     assert "| `demand.ramp_share` |" in (out / "sensitivity.md").read_text()
+
+
+@pytest.mark.slow
+def test_a_clone_of_a_committed_study_resumes_without_running_a_finished_point(tmp_path):
+    """What the folder's .gitignore keeps (each run's metrics.json, the tables) is enough to go on: a fresh clone
+    of the committed folder runs nothing again and gives the same design.csv."""
+    factors = tmp_path / "factors.yaml"
+    factors.write_text("factors:\n"
+                       "  - {key: strategy.comfortable_decel, low: 2.0, high: 4.0, why: a CAV-side input}\n"
+                       "  - {key: vehicles.length, low: 5.0, high: 5.0001, why: a placebo, placebo: true}\n")
+    study = tmp_path / "study"
+    command = ["sensitivity", "--factors", str(factors), "--trajectories", "2", "--demand", "1400",
+               "--duration", "10", "--jobs", "2", "--out"]
+    assert main([*command, str(study)]) == 0
+    git = ["git", "-c", "user.name=t", "-c", "user.email=t@t", "-c", "init.defaultBranch=main"]
+    subprocess.run([*git, "init", "-q", str(study)], check=True)
+    subprocess.run([*git, "-C", str(study), "add", "-A"], check=True)
+    subprocess.run([*git, "-C", str(study), "commit", "-qm", "study"], check=True)
+    committed = subprocess.run(["git", "-C", str(study), "ls-files"], check=True, capture_output=True,
+                               text=True).stdout.split()
+    assert not [f for f in committed if f.endswith((".npz", ".log", ".xml"))]  # no trajectories, logs, SUMO files
+    # per trajectory: 3 points x 3 penetrations, and a run without CAVs per setting of the (human-side) placebo
+    assert sum(f.endswith("/metrics.json") for f in committed) == 2 * (9 + 2)
+    clone = tmp_path / "clone"
+    subprocess.run(["git", "clone", "-q", str(study), str(clone)], check=True)
+    assert main([*command, str(clone)]) == 0
+    assert not list(clone.rglob("run.log"))  # no run started
+    assert (clone / "design.csv").read_text() == (study / "design.csv").read_text()
+    page = (clone / "sensitivity.md").read_text()
+    assert "The placebo's mu* (the floor)" in page and "| above the floor |" in page

@@ -74,3 +74,4 @@ factors:
     low: 5.0
     high: 5.0001
     why: "a placebo (a tenth of a millimetre): what changing any input does to a run by the traffic's own chaos"
+    placebo: true

@@ -6,7 +6,8 @@ congested row: the runs with CAVs at every point, the run without CAVs once per 
 inputs it depends on (a CAV-side factor leaves it as it is). Trajectory ``t`` runs on seed ``seed + t``: the
 points of one trajectory share their traffic (common random numbers), the trajectories sample the seeds.
 Responses per point: the baseline ramp speed, the ramp and mainline gains at 30 and 70 % CAVs (%, paired on
-the point's own baseline) and the ramp fuel reduction at 100 % (%). SALib's Morris analysis gives each
+the point's own baseline), the ramp fuel reduction at 100 % (%) and the two fuel levels behind it (the baseline's
+and the 100 % run's ramp fuel, g/mile). SALib's Morris analysis gives each
 factor's mean absolute elementary effect ``mu*`` (the response's change over the factor's whole range) with a
 bootstrap 95 % CI, its signed mean ``mu`` and spread ``sigma``; a placebo factor (a change no physics can see)
 measures what the traffic's own chaos does.
@@ -38,12 +39,20 @@ RESPONSES = {
     "mainline_gain_30_pct": "mainline speed gain at 30 % (%)",
     "mainline_gain_70_pct": "mainline speed gain at 70 % (%)",
     "ramp_fuel_reduction_100_pct": "ramp fuel reduction at 100 % (%)",
+    "baseline_ramp_fuel_g_per_mile": "baseline ramp fuel (g/mile)",
+    "ramp_fuel_100_g_per_mile": "ramp fuel at 100 % (g/mile)",
 }
+# What a copy of a study folder needs to resume it (each run's metrics.json: a run whose metrics.json exists is not
+# run again) and to read it: the folder's .gitignore keeps exactly these, so the folder can be committed as it grows
+# and a clone of it goes on where it stopped; trajectories, SUMO's outputs and logs stay out.
+KEPT_FILES = ("metrics.json", "results.csv", "variants.yaml", "design.csv", "effects.json", "tornado.png",
+              "sensitivity.md", ".gitignore")
 
 
 @dataclass(frozen=True)
 class Factor:
-    """One input and its plausible range; ``width``: for a driver range, its width around the value (the centre)."""
+    """One input and its plausible range; ``width``: for a driver range, its width around the value (the centre);
+    ``placebo``: a change no physics can see, whose effect is the floor under every other (the traffic's chaos)."""
 
     key: str
     low: float
@@ -51,6 +60,7 @@ class Factor:
     why: str
     width: float | None = None
     integer: bool = False
+    placebo: bool = False
 
     def value(self, x: float) -> Any:
         """The parameter value of a point ``x`` in [low, high]."""
@@ -77,13 +87,15 @@ def load_factors(path: Path) -> list[Factor]:
     for entry in entries:
         if not isinstance(entry, dict) or not {"key", "low", "high", "why"} <= set(entry) or set(entry) - known:
             raise ValueError(f"factors file {path}: each factor has key, low, high, why (and optionally width, "
-                             f"integer), got {entry!r}")
+                             f"integer, placebo), got {entry!r}")
         factor = Factor(**entry)
         if not factor.low < factor.high:
             raise ValueError(f"factor {factor.key}: low ({factor.low}) must be below high ({factor.high})")
         factors.append(factor)
     if len({f.key for f in factors}) < len(factors):
         raise ValueError(f"factors file {path} names a key twice")
+    if sum(f.placebo for f in factors) > 1:
+        raise ValueError(f"factors file {path} marks more than one factor as the placebo")
     return factors
 
 
@@ -137,6 +149,8 @@ class StudySpec:
 def run_study(spec: StudySpec) -> Path:
     """Run the design (through the sweep), analyse it, write ``sensitivity.md`` and the figure; returns the page."""
     points = design(spec.factors, spec.trajectories, spec.levels, spec.seed)
+    spec.out.mkdir(parents=True, exist_ok=True)
+    (spec.out / ".gitignore").write_text(gitignore())
     per_trajectory = len(spec.factors) + 1
     variants = variants_of(spec.factors, points)
     bases = {spec.base.strategy_name: spec.base}
@@ -155,6 +169,12 @@ def run_study(spec: StudySpec) -> Path:
     return write_study(spec, points, np.array(responses))
 
 
+def gitignore() -> str:
+    """A study folder's .gitignore: everything but :data:`KEPT_FILES` (folders are entered)."""
+    return "\n".join(["# what a clone of this study needs to resume it (rampgame sensitivity): each run's "
+                      "metrics.json, the tables, the page", "*", "!*/", *(f"!{name}" for name in KEPT_FILES)]) + "\n"
+
+
 def _responses(without: list[dict], with_cavs: list[dict], baseline: int, variant: int) -> list[float]:
     base = next(r for r in without if r["variant"] == baseline)
     cells = {r["penetration"]: r for r in with_cavs if r["variant"] == variant}
@@ -164,9 +184,9 @@ def _responses(without: list[dict], with_cavs: list[dict], baseline: int, varian
     def gain(cls: str, p: float) -> float:
         return 100.0 * (cells[p][f"{cls}_avg_speed_mps"] / base[f"{cls}_avg_speed_mps"] - 1.0)
 
-    fuel0 = base["ramp_fuel_g_per_mile"]
+    fuel0, fuel100 = base["ramp_fuel_g_per_mile"], cells[1.0]["ramp_fuel_g_per_mile"]
     return [base["ramp_avg_speed_mps"], gain("ramp", 0.3), gain("ramp", 0.7), gain("mainline", 0.3),
-            gain("mainline", 0.7), 100.0 * (1.0 - cells[1.0]["ramp_fuel_g_per_mile"] / fuel0)]
+            gain("mainline", 0.7), 100.0 * (1.0 - fuel100 / fuel0), fuel0, fuel100]
 
 
 def analyse(factors: Sequence[Factor], points: np.ndarray, responses: np.ndarray, levels: int,
@@ -193,7 +213,8 @@ def write_study(spec: StudySpec, points: np.ndarray, responses: np.ndarray) -> P
             for i, (p, r) in enumerate(zip(points, responses))]
     (spec.out / "design.csv").write_text("\n".join(",".join(row) for row in [header, *rows]) + "\n")
     (spec.out / "effects.json").write_text(json.dumps(effects, indent=2) + "\n")
-    _tornado(effects, spec.out / "tornado.png")
+    _tornado(effects, spec.out / "tornado.png", {name: placebo_floor(spec.factors, rows)
+                                                  for name, rows in effects.items()})
     lines = ["# What decides the gains: Morris elementary effects", "",
              f"{spec.trajectories} trajectories of {per_trajectory} points ({len(points)} design points, "
              f"{spec.levels} levels), seeds {spec.seed}..{spec.seed + spec.trajectories - 1}, "
@@ -205,20 +226,31 @@ def write_study(spec: StudySpec, points: np.ndarray, responses: np.ndarray) -> P
               for f in spec.factors]
     for name, label in RESPONSES.items():
         values = responses[:, list(RESPONSES).index(name)]
+        floor = placebo_floor(spec.factors, effects[name])
         lines += ["", f"## {label}", "", f"Over the design: mean {np.mean(values):.2f}, "
-                  f"min {np.min(values):.2f}, max {np.max(values):.2f}.", "",
-                  "| factor | mu* ± 95 % CI | mu | sigma |", "|---|---|---|---|"]
+                  f"min {np.min(values):.2f}, max {np.max(values):.2f}."
+                  + (f" The placebo's mu* (the floor): {floor:.2f}." if floor is not None else ""), "",
+                  "| factor | mu* ± 95 % CI | mu | sigma | above the floor |", "|---|---|---|---|---|"]
         for e in sorted(effects[name], key=lambda e: -e["mu_star"]):
+            above = "—" if floor is None else ("yes" if e["mu_star"] - e["mu_star_ci"] > floor else "no")
             lines.append(f"| `{e['factor']}` | {e['mu_star']:.2f} ± {e['mu_star_ci']:.2f} | {e['mu']:+.2f} | "
-                         f"{e['sigma']:.2f} |")
+                         f"{e['sigma']:.2f} | {above} |")
     lines += ["", "![tornado](tornado.png)", ""]
     page = spec.out / "sensitivity.md"
     page.write_text("\n".join(lines))
     return page
 
 
-def _tornado(effects: dict[str, list[dict[str, float]]], path: Path) -> None:
-    """One panel per response: each factor's mu* with its CI, sorted, signed by mu (red: raises, blue: lowers)."""
+def placebo_floor(factors: Sequence[Factor], effects: list[dict[str, float]]) -> float | None:
+    """The placebo's mu* for one response (None without a placebo): an effect whose CI stays above it is one the
+    traffic's own chaos does not explain."""
+    placebo = next((f.key for f in factors if f.placebo), None)
+    return next((e["mu_star"] for e in effects if e["factor"] == placebo), None)
+
+
+def _tornado(effects: dict[str, list[dict[str, float]]], path: Path, floors: dict[str, float | None]) -> None:
+    """One panel per response: each factor's mu* with its CI, sorted, signed by mu (red: raises, blue: lowers),
+    and the placebo's mu* as a dashed line (the floor)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -231,6 +263,9 @@ def _tornado(effects: dict[str, list[dict[str, float]]], path: Path) -> None:
         ax.barh(y, [e["mu_star"] for e in rows], xerr=[e["mu_star_ci"] for e in rows],
                 color=["tab:red" if e["mu"] >= 0 else "tab:blue" for e in rows], capsize=2)
         ax.set_yticks(y, [e["factor"].replace("demand.drivers.", "drivers.") for e in rows], fontsize=7)
+        if floors.get(name) is not None:
+            ax.axvline(floors[name], color="black", linestyle="--", linewidth=1, label="placebo (floor)")
+            ax.legend(fontsize=7, loc="lower right")
         ax.set_title(RESPONSES[name], fontsize=10)
         ax.set_xlabel("mu* (red: raises it, blue: lowers it)")
     fig.tight_layout()
