@@ -179,14 +179,16 @@ class ScenarioRun:
         a = command.acceleration
         if min(vehicles.accel, max(-vehicles.decel, a)) != a:
             self.counters.clamped_commands += 1
-        sample = self._samples[command.vehicle_id]
+        vehicle_id = command.vehicle_id
+        sample = self._samples[vehicle_id]
         lane_index = None
         if command.target_lane is not None:
             lane_index = self._lane_change_index(sample, command.target_lane)
             if lane_index is None:
                 self.counters.invalid_lane_changes += 1
-        self._hold(command.vehicle_id, sample, a, lane_index)
-        self._signal(command, sample, lane_index is None)
+        self._hold(vehicle_id, sample, a, lane_index)
+        if command.signal_lane is not None or vehicle_id in self._signalling:  # else it stays silent: nothing to do
+            self._signal(command, sample, lane_index is None)
         self.counters.controlled_steps += 1
         if self.scenario.bridge.gui:
             self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[Role.FREE]))

@@ -128,6 +128,7 @@ class SumoSimulation:
             tc.VAR_LENGTH, tc.VAR_POSITION, tc.VAR_ANGLE,
         )
         self._api.simulation.subscribe(self._sim_vars)
+        self._held_speed: dict[str, float] = {}  # the speed SUMO holds for each controlled vehicle (setSpeed)
         self._closed = False
 
     @property
@@ -152,6 +153,8 @@ class SumoSimulation:
         )
         for vehicle_id in counts.departed:
             self._api.vehicle.subscribe(vehicle_id, self._vehicle_vars)
+        for vehicle_id in counts.arrived:
+            self._held_speed.pop(vehicle_id, None)
         return counts
 
     def vehicles(self) -> dict[str, VehicleSample]:
@@ -171,6 +174,7 @@ class SumoSimulation:
 
     def release_control(self, vehicle_id: str) -> None:
         """Hand the vehicle back to SUMO's driver model (Krauss and LC2013 with their checks)."""
+        self._held_speed.pop(vehicle_id, None)
         self._api.vehicle.setSpeed(vehicle_id, -1.0)
         self._api.vehicle.setSpeedMode(vehicle_id, DEFAULT_SPEED_MODE)
         self._api.vehicle.setLaneChangeMode(vehicle_id, DEFAULT_LANE_CHANGE_MODE)
@@ -181,8 +185,14 @@ class SumoSimulation:
                                             else CONTROLLED_LANE_CHANGE_MODE)
 
     def command(self, vehicle_id: str, end_speed: float, lane_index: int | None) -> None:
-        """Reach ``end_speed`` at the end of the next step (speed mode 0: exactly), change lanes if asked."""
-        self._api.vehicle.setSpeed(vehicle_id, end_speed)
+        """Reach ``end_speed`` at the end of the next step (speed mode 0: exactly), change lanes if asked.
+
+        SUMO holds a ``setSpeed`` value until it is changed (its speed time line runs to the end of time), so the
+        call is made only when the speed differs from the one held: a CAV cruising at its desired speed costs no
+        call at all."""
+        if self._held_speed.get(vehicle_id) != end_speed:
+            self._api.vehicle.setSpeed(vehicle_id, end_speed)
+            self._held_speed[vehicle_id] = end_speed
         if lane_index is not None:
             self._api.vehicle.changeLane(vehicle_id, lane_index, self.options.step_length)
 
