@@ -4,6 +4,7 @@ and nothing written (the output folder is not even created)."""
 from __future__ import annotations
 
 import re
+import time
 from pathlib import Path
 
 import pytest
@@ -26,6 +27,19 @@ CASES = {
                     r"unknown key\(s\) \['flow'\] in scenario.demand"),
     "negative demand": (lambda d: [*RUN, "--demand", "-5", "--penetration", "0.5"],
                         r"flow_veh_per_h must be .*got -5"),
+    "demand beyond what the network serves": (
+        lambda d: ["run", "--demand", "99999", "--penetration", "0.3", "--seed", "1"],
+        r"demand.flow_veh_per_h \(99999 veh/h\) is beyond what this network can serve: at most 9600 veh/h"),
+    "ramp share beyond its lane": (
+        lambda d: [*RUN, "--demand", "9000", "--penetration", "0.3", "--config",
+                   _config(d, "demand:\n  ramp_share: 0.8\n")],
+        r"demand.ramp_share \(0.8\) x demand.flow_veh_per_h puts 7200 veh/h on the ramp's one lane: at most 4800"),
+    "demand window beyond the hard stop": (
+        lambda d: ["run", "--demand", "1400", "--penetration", "0.3", "--duration", "1e9"],
+        r"demand.duration \(1e\+09 s\) is beyond bridge.max_time \(7200 s"),
+    "end time beyond the hard stop": (
+        lambda d: [*RUN, "--demand", "1400", "--penetration", "0.3", "--config",
+                   _config(d, "bridge:\n  end_time: 9000\n")], r"bridge.end_time \(9000 s\) is beyond bridge.max_time"),
     "penetration above 1": (lambda d: [*RUN, "--demand", "1400", "--penetration", "1.5"],
                             r"penetration must lie in \[0, 1\], got 1.5"),
     "penetration below 0": (lambda d: ["sweep", "--mode", "direct", "--penetrations", "0,-0.1",
@@ -98,7 +112,9 @@ def test_bad_input_exits_2_names_the_field_and_writes_nothing(case, tmp_path, ca
     args = make_args(inputs)
     if args[0] in ("run", "sweep"):
         args += ["--out", str(out)]
+    start = time.monotonic()
     assert main(args) == 2
+    assert time.monotonic() - start < 5.0  # refused before anything is drawn or started
     err = capsys.readouterr().err
     assert err.startswith("rampgame: ")
     assert re.search(message, err), err

@@ -10,6 +10,9 @@ import time
 
 from conftest import REPO
 
+from rampgame_bringup.runner import RunConfig
+from rampgame_bringup.sweep import SweepSpec
+
 
 def _sweep(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
     return subprocess.run(["python", "-m", "rampgame_bringup.cli", "sweep", *args], capture_output=True, text=True,
@@ -149,3 +152,28 @@ def test_a_grid_per_variant_with_the_overrides_in_results_and_report(tmp_path):
     assert "Parameters overridden (variant 0, Tables 4-5): v2v.delay_steps=2." in report
     assert "## Variants" in report and "| 1 | 1400 | 100% | 1 |" in report
     assert "vehicles.max_speed=15.0, strategy.desired_speed=15.0, v2v.delay_steps=2 |" in report
+
+
+def test_a_sweep_says_how_long_it_will_take_before_it_starts(tmp_path):
+    from rampgame_bringup.sweep import RUN_SECONDS, estimate
+
+    base = RunConfig.cell(3400.0, 0.0, 1, tmp_path, mode="direct")
+    spec = SweepSpec({"game_theory": base}, (1400.0, 3400.0), (0.0, 0.3), (1, 2, 3, 4, 5), tmp_path, jobs=2)
+    cells = spec.cells()
+    # 10 runs at 3400 (98 s each) and 10 at 1400 (1400 / 3400 of it), on 2 cores
+    minutes = RUN_SECONDS[("direct", "processes")] * (10 + 10 * 1400 / 3400) / 2 / 60
+    assert f"sweep: 20 runs, 20 to run on 2 parallel run(s): about {minutes:.0f} min" in estimate(spec, cells)
+    finished = spec.folder_of(cells[0])
+    finished.mkdir(parents=True)
+    (finished / "metrics.json").write_text("{}")
+    assert "20 runs, 19 to run" in estimate(spec, cells)
+    days = SweepSpec({"game_theory": base}, (3400.0,), (0.3,), tuple(range(1, 5001)), tmp_path, jobs=2)
+    assert "days" in estimate(days, days.cells())
+
+
+def test_a_progress_line_says_how_far_a_run_is():
+    from sumo_bridge.progress import Progress
+
+    assert Progress(600.0, 1800.0, 612, 1700, 41).line(60.0) == (
+        "t = 600 s of 1800 s of demand: 612 of 1700 vehicles in, 41 in the network; 10.0x real time, 60 s so far")
+    assert "clearing the network" in Progress(1850.0, 1800.0, 1700, 1700, 12).line(200.0)

@@ -19,6 +19,7 @@ import shutil
 import signal
 import subprocess
 import time
+from collections.abc import Callable
 from dataclasses import asdict, dataclass, field
 from pathlib import Path
 from typing import IO, Any
@@ -118,10 +119,17 @@ class RunningGraph:
     def __init__(self, processes: list[tuple[NodeSpec, subprocess.Popen]]) -> None:
         self.processes = processes
 
-    def wait(self) -> int:
+    def wait(self, every: float | None = None, tick: Callable[[], None] | None = None) -> int:
         """Wait for the bridge (the last node, or the one composed process), give the others a bounded moment to
-        end by themselves, stop what remains; returns the bridge's exit code."""
-        code = self.processes[-1][1].wait()
+        end by themselves, stop what remains; returns the bridge's exit code. ``tick`` is called every ``every`` s
+        of the wait (progress)."""
+        bridge = self.processes[-1][1]
+        while True:
+            try:
+                code = bridge.wait(timeout=every)
+                break
+            except subprocess.TimeoutExpired:
+                tick()
         deadline = time.monotonic() + OTHERS_EXIT_WAIT_S
         for _, process in self.processes[:-1]:
             try:

@@ -25,13 +25,16 @@ from rampgame_bringup.graph import PARAMS_FILE, SPEC_FILE, RunningGraph, fleet_n
 from rampgame_bringup.results import write_json
 from rampgame_cav.strategy import StrategyConfig, strategy_factory
 from rampgame_wire.config import flatten
+from rampgame_wire.records import StepData
 from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, VEHICLES_FILE, MetricsCollector, tripinfo_summary
 from rampgame_fuel import FuelModel
-from sumo_bridge.demand import departures, with_human_driver
+from sumo_bridge.demand import check_servable, departures, with_human_driver
 from sumo_bridge.frame import build_frame
+from sumo_bridge.progress import PROGRESS_EVERY_S, PROGRESS_FILE, Progress
 from sumo_bridge.scenario import ScenarioConfig
 
 MODES = ("ros", "direct")
+PROGRESS_CHECK_STEPS = 50  # direct mode looks at the clock every this many steps
 GRAPHS = ("processes", "composed")  # ros mode: one process per node (ros2 run), or all nodes in one process
 T = TypeVar("T")
 AUTO_DOMAINS = (1, 100)  # [from, to): a run without ROS_DOMAIN_ID gets a random domain of these
@@ -74,6 +77,7 @@ class RunConfig:
         source = self.scenario.network
         lanes = build_frame(Path(source.net_file), source.routes()).mainline_lanes if source.net_file \
             else source.geometry.mainline_lanes
+        check_servable(self.scenario.demand, self.scenario.vehicles, lanes)
         with_human_driver(departures(self.scenario.demand, lanes), self.scenario.bridge.human_vehicle)
         strategy_factory(self.strategy_name)
         self._check_strategy_within_the_vehicle()
@@ -178,8 +182,16 @@ def run_direct_mode(config: RunConfig) -> dict:
 
     core = ScenarioRun(scenario, config.out / "sumo")
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
+    last = [time.monotonic()]
+
+    def observe(data: StepData) -> None:
+        collector.observe_data(data)
+        if data.step % PROGRESS_CHECK_STEPS == 0 and time.monotonic() - last[0] >= PROGRESS_EVERY_S:
+            last[0] = time.monotonic()
+            print(f"[rampgame] {core.progress().line(last[0] - start)}", file=sys.stderr, flush=True)
+
     try:
-        run_direct(core, DirectAgents(core, config.strategy_name, config.strategy), collector.observe_data)
+        run_direct(core, DirectAgents(core, config.strategy_name, config.strategy), observe)
     finally:
         core.close()
     summary = {"steps": core.current.step, "sim_time_s": core.current.time, "truncated": core.truncated,
@@ -239,8 +251,26 @@ def run_ros_mode(config: RunConfig) -> dict:
     config.out.mkdir(parents=True, exist_ok=True)
     with reserved_domain(config) as domain, open(config.out / "graph.log", "w") as log:
         config = dataclasses.replace(config, domain_id=domain)
-        code = run_graph(config, log, lambda graph: graph.wait())
+        shown: list[float] = []  # the simulated times already reported
+
+        def report() -> None:
+            _print_progress(config, shown)
+
+        code = run_graph(config, log, lambda graph: graph.wait(PROGRESS_EVERY_S / 2, report))
     return ros_metrics(config, code, time.monotonic() - start)
+
+
+def _print_progress(config: RunConfig, shown: list[float]) -> None:
+    """The graph's progress as its bridge last wrote it, once per report (nothing before its first)."""
+    try:
+        report = json.loads((config.out / "sumo" / PROGRESS_FILE).read_text())
+        wall = report.pop("wall_s")
+        progress = Progress(**report)
+    except (OSError, ValueError, TypeError, KeyError):
+        return
+    if progress.time not in shown:
+        shown.append(progress.time)
+        print(f"[rampgame] {progress.line(wall)}", file=sys.stderr, flush=True)
 
 
 def run_graph(config: RunConfig, log, until: Callable[[RunningGraph], int]) -> int:

@@ -213,8 +213,8 @@ def write_study(spec: StudySpec, points: np.ndarray, responses: np.ndarray) -> P
             for i, (p, r) in enumerate(zip(points, responses))]
     (spec.out / "design.csv").write_text("\n".join(",".join(row) for row in [header, *rows]) + "\n")
     (spec.out / "effects.json").write_text(json.dumps(effects, indent=2) + "\n")
-    _tornado(effects, spec.out / "tornado.png", {name: placebo_floor(spec.factors, rows)
-                                                  for name, rows in effects.items()})
+    floors = {name: placebo_floor(spec.factors, rows) for name, rows in effects.items()}
+    _tornado(effects, spec.out / "tornado.png", floors)
     lines = ["# What decides the gains: Morris elementary effects", "",
              f"{spec.trajectories} trajectories of {per_trajectory} points ({len(points)} design points, "
              f"{spec.levels} levels), seeds {spec.seed}..{spec.seed + spec.trajectories - 1}, "

@@ -35,6 +35,10 @@ from rampgame_cav.strategy.registry import strategy_folder
 
 
 CLUSTER_CONNECT_TIMEOUT_S = 10  # s to reach the scheduler
+# Wall time of one 30-minute run at 3400 veh/h on one core of this 2-core machine, measured (docs/architecture.md:
+# direct mode about 98 s; the composed graph 1.65x and separate processes about 2.2x direct): the estimate a sweep
+# prints before it starts, taken to scale with the demand window and the demand.
+RUN_SECONDS = {("direct", "processes"): 98.0, ("ros", "composed"): 162.0, ("ros", "processes"): 216.0}
 
 
 @dataclass(frozen=True)
@@ -135,6 +139,7 @@ def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
     if spec.override_keys():
         (spec.out / VARIANTS_FILE).write_text(yaml.safe_dump({"variants": [dict(v) for v in spec.variants]},
                                                              sort_keys=False))
+    print(estimate(spec, cells), file=progress, flush=True)
     rows, start = [], time.monotonic()
     if spec.cluster:
         _run_on_cluster(spec, cells, rows, start, progress)
@@ -146,6 +151,22 @@ def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
     write_csv(spec.out / "results.csv", rows, spec.override_keys())
     (spec.out / "sweep_wall_time_s.txt").write_text(f"{time.monotonic() - start:.1f}\n")
     return rows
+
+
+def estimate(spec: SweepSpec, cells: list[Cell]) -> str:
+    """How long the runs still to do will take at the measured rate (:data:`RUN_SECONDS`), said before they start."""
+    todo = [c for c in cells if spec.force or not (spec.folder_of(c) / "metrics.json").exists()]
+    seconds = 0.0
+    for cell in todo:
+        base = spec.base_of(cell)
+        rate = RUN_SECONDS.get((base.mode, base.graph), RUN_SECONDS[("ros", "processes")])
+        seconds += rate * base.scenario.demand.duration / 1800.0 * max(cell.demand, 1400.0) / 3400.0
+    hours = seconds / (1 if spec.cluster else spec.jobs) / 3600.0
+    span = f"{hours * 60:.0f} min" if hours < 2 else f"{hours:.1f} h" if hours < 48 else f"{hours / 24:.1f} days"
+    where = f"the cluster at {spec.cluster}: about {span} of one core" if spec.cluster \
+        else f"{spec.jobs} parallel run(s): about {span}"
+    return (f"sweep: {len(cells)} runs, {len(todo)} to run on {where} at the measured rate of this 2-core "
+            f"machine (each finished run is kept: a stopped sweep goes on where it stopped)")
 
 
 def _run_locally(spec: SweepSpec, cells: list, rows: list[dict], start: float, progress) -> None:

@@ -18,6 +18,7 @@ The run's metrics are computed here, from the same per-step data direct mode use
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import time
@@ -47,6 +48,7 @@ from rampgame_wire.records import Command
 from sumo_bridge.scenario_run import ScenarioRun, DriverInput as DriverInputRecord
 from sumo_bridge.lockstep import LockstepSession, RecorderWindow, StartupGate, readers_ready
 from sumo_bridge.metrics import VEHICLES_FILE, MetricsCollector
+from sumo_bridge.progress import PROGRESS_EVERY_S, PROGRESS_FILE
 from sumo_bridge.scenario import UNIT_RANGES, ScenarioConfig
 
 FREE_RUN_BURST = 200  # steps advanced in one callback while no CAV is active (then the executor's turn)
@@ -119,6 +121,7 @@ class SumoBridgeNode(Node):
         self._continue.cancel()
         self._pacing_timer = None
         self._startup_timer = self.create_timer(STARTUP_RETRY_S, self._try_start)
+        self.create_timer(PROGRESS_EVERY_S, self._report_progress)
         self._publish_scenario()
         self.get_logger().info(f"scenario ready: {len(self.core.departures)} vehicles, "
                                f"{sum(d.is_cav for d in self.core.departures)} CAVs; output in {self.output_dir}")
@@ -290,6 +293,16 @@ class SumoBridgeNode(Node):
         if counts != self._status_published:  # a status topic says what changed, not every step
             self._pub_status.publish(status)
             self._status_published = counts
+
+    def _report_progress(self) -> None:
+        """The run's progress in the log and in ``PROGRESS_FILE`` (written whole, then renamed)."""
+        if not self.started or self.done:
+            return
+        progress, wall = self.core.progress(), time.monotonic() - self._wall_start
+        self.get_logger().info(progress.line(wall))
+        tmp = self.output_dir / (PROGRESS_FILE + ".tmp")
+        tmp.write_text(json.dumps({**dataclasses.asdict(progress), "wall_s": wall}) + "\n")
+        tmp.replace(self.output_dir / PROGRESS_FILE)
 
     def _status(self, finished: bool) -> RunStatus:
         c = self.core.counters

@@ -159,6 +159,36 @@ class VehicleParameters:
             raise ValueError(f"vehicles.emergency_decel ({self.emergency_decel}) must be >= decel ({self.decel})")
 
 
+# A demand up to this multiple of what the lanes carry is accepted: the over-capacity campaigns (scripts/stress.sh)
+# run at 0.83-1.0x it; beyond, most vehicles would wait to enter for hours (SUMO inserts every one of them).
+CAPACITY_MARGIN = 2.0
+
+
+def lane_capacity(vehicles: VehicleParameters) -> float:
+    """veh/h that one lane carries at most: a vehicle every ``tau + (length + min_gap) / max_speed`` s, the
+    vehicles' own headway at their top speed (2400 veh/h with Table 3's 1 s, 5 m car, 5 m gap and 20 m/s)."""
+    return 3600.0 / (vehicles.tau + (vehicles.length + vehicles.min_gap) / vehicles.max_speed)
+
+
+def check_servable(spec: DemandSpec, vehicles: VehicleParameters, mainline_lanes: int) -> None:
+    """``ValueError`` naming the field and the limit if the network cannot serve the demand within
+    :data:`CAPACITY_MARGIN` times its capacity: the whole flow on the mainline lanes downstream of the merge,
+    the ramp's share on its one lane."""
+    capacity = lane_capacity(vehicles)
+    total_limit = CAPACITY_MARGIN * mainline_lanes * capacity
+    if spec.flow_veh_per_h > total_limit:
+        raise ValueError(f"demand.flow_veh_per_h ({spec.flow_veh_per_h:g} veh/h) is beyond what this network can "
+                         f"serve: at most {total_limit:.0f} veh/h, {CAPACITY_MARGIN:g} x the {mainline_lanes} "
+                         f"mainline lanes downstream of the merge at {capacity:.0f} veh/h each (one vehicle per "
+                         f"vehicles.tau + (length + min_gap) / max_speed); beyond it most vehicles would wait to "
+                         f"enter for hours")
+    ramp = spec.flow_veh_per_h * spec.ramp_share
+    if ramp > CAPACITY_MARGIN * capacity:
+        raise ValueError(f"demand.ramp_share ({spec.ramp_share:g}) x demand.flow_veh_per_h puts {ramp:.0f} veh/h "
+                         f"on the ramp's one lane: at most {CAPACITY_MARGIN * capacity:.0f} veh/h "
+                         f"({CAPACITY_MARGIN:g} x its {capacity:.0f} veh/h)")
+
+
 def with_human_driver(deps: list[Departure], vehicle_id: str) -> list[Departure]:
     """The demand with vehicle ``vehicle_id`` (if not empty) driven by a person: a legacy vehicle of its
     own type; ``ValueError`` if the demand has no such vehicle."""

@@ -96,6 +96,15 @@ class ScenarioConfig:
     v2v: V2VChannelConfig = field(default_factory=V2VChannelConfig)
     bridge: BridgeConfig = field(default_factory=BridgeConfig)
 
+    def __post_init__(self) -> None:
+        bridge = self.bridge
+        if self.demand.duration > bridge.max_time:
+            raise ValueError(f"demand.duration ({self.demand.duration:g} s) is beyond bridge.max_time "
+                             f"({bridge.max_time:g} s, the run's hard stop): its demand could never be served")
+        if bridge.end_time > bridge.max_time:
+            raise ValueError(f"bridge.end_time ({bridge.end_time:g} s) is beyond bridge.max_time "
+                             f"({bridge.max_time:g} s, the run's hard stop): the run would stop before it")
+
     @classmethod
     def from_mapping(cls, data: dict[str, Any]) -> "ScenarioConfig":
         """Build from nested mappings; unknown keys and bad values raise ``ValueError``."""

@@ -24,6 +24,7 @@ from rampgame_wire.records import Command, Delivery, StepData
 from sumo_bridge.demand import CAV_TYPE, Departure, departures, routes_xml, with_human_driver
 from sumo_bridge.frame import MergeFrame, build_frame
 from sumo_bridge.network import build_network
+from sumo_bridge.progress import Progress
 from sumo_bridge.radar import Radar
 from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.simulation import SumoOptions, SumoSimulation, VehicleSample
@@ -116,6 +117,11 @@ class ScenarioRun:
         self._driver_input: DriverInput | None = None  # SUMO drives the human's vehicle until the first input
         self.current = self._step_data(0, 0.0, (), (), set(), ())
         self._index = self.current.index
+
+    def progress(self) -> Progress:
+        """How far the run is."""
+        return Progress(self.current.time, self.scenario.demand.duration, self.counters.inserted,
+                        len(self.departures), len(self.current.ids))
 
     def host_of(self, vehicle_id: str) -> str | None:
         """The host whose command drove the CAV in the last step (its lease), or None."""
