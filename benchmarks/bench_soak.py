@@ -1,0 +1,94 @@
+"""Soak: the composed graph over a long demand window against a short one, memory and step time at both ends.
+
+Runs ``rampgame run --mode ros --graph composed`` twice in this one invocation (default: 3400 veh/h, 70 % CAVs,
+seed 4; 600 s and 7200 s of demand, ``bridge.max_time`` raised so the long one clears its network) and, once a
+second, samples the resident memory of every process of the run (psutil) and the bridge's progress report
+(``progress.json``: simulated time against wall time). Prints per run each process's peak resident memory, its
+memory at a tenth of the demand window and at its end, and the wall time per simulated step over the first and
+the last tenth of the demand window: what grows with the run's length, and how fast.
+
+Run: ``source scripts/env.sh && python benchmarks/bench_soak.py`` (about 25 minutes on this 2-core machine).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import psutil
+import yaml
+
+from sumo_bridge.progress import PROGRESS_FILE
+
+
+def sample_run(duration: float, args: argparse.Namespace, work: Path) -> dict:
+    """One run, sampled once a second: {process: [(sim time, rss MB)]}, [(sim time, wall s)], its wall time."""
+    config = work / f"scenario_{duration:g}.yaml"
+    config.write_text(yaml.safe_dump({"bridge": {"max_time": duration + 3600.0}}))
+    out = work / f"run_{duration:g}"
+    command = [sys.executable, "-m", "rampgame_bringup.cli", "run", "--mode", "ros", "--graph", "composed",
+               "--demand", f"{args.demand:g}", "--penetration", f"{args.penetration:g}", "--seed", str(args.seed),
+               "--duration", f"{duration:g}", "--config", str(config), "--out", str(out)]
+    start = time.monotonic()
+    run = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    memory: dict[str, list[tuple[float, float]]] = {}
+    clock: list[tuple[float, float]] = []
+    sim_time = 0.0
+    while run.poll() is None:
+        try:
+            report = json.loads((out / "sumo" / PROGRESS_FILE).read_text())
+            sim_time = report["time"]
+            if not clock or clock[-1][0] != sim_time:
+                clock.append((sim_time, report["wall_s"]))
+        except (OSError, ValueError, KeyError):
+            pass
+        try:
+            processes = [psutil.Process(run.pid), *psutil.Process(run.pid).children(recursive=True)]
+            for process in processes:
+                name = "rampgame run" if process.pid == run.pid else Path(process.cmdline()[1] if len(
+                    process.cmdline()) > 1 else process.name()).name
+                memory.setdefault(name, []).append((sim_time, process.memory_info().rss / 2 ** 20))
+        except psutil.Error:
+            pass
+        time.sleep(1.0)
+    if run.returncode != 0:
+        raise SystemExit(f"the {duration:g} s run failed ({run.returncode}): see {out}")
+    return {"memory": memory, "clock": clock, "wall": time.monotonic() - start}
+
+
+def per_step_ms(clock: list[tuple[float, float]], t0: float, t1: float, step: float = 0.02) -> float:
+    """Wall ms per simulated step between the reports nearest to sim times t0 and t1."""
+    inside = [c for c in clock if t0 <= c[0] <= t1] or clock
+    (s0, w0), (s1, w1) = inside[0], inside[-1]
+    return 1000.0 * (w1 - w0) / max(1.0, (s1 - s0) / step)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
+    parser.add_argument("--penetration", type=float, default=0.7, help="CAV share, 0..1 (default 0.7)")
+    parser.add_argument("--seed", type=int, default=4, help="seed (default 4)")
+    parser.add_argument("--durations", default="600,7200", help="demand windows, s (default 600,7200)")
+    args = parser.parse_args()
+    with tempfile.TemporaryDirectory() as work:
+        for duration in (float(d) for d in args.durations.split(",")):
+            result = sample_run(duration, args, Path(work))
+            print(f"== {duration:g} s of demand ({args.demand:g} veh/h, {args.penetration:.0%} CAVs, seed "
+                  f"{args.seed}): {result['wall']:.0f} s wall")
+            for name, samples in result["memory"].items():
+                early = [m for t, m in samples if t <= duration / 10] or [samples[0][1]]
+                late = [m for t, m in samples if duration * 0.9 <= t <= duration] or [samples[-1][1]]
+                print(f"  {name:>16}: peak {max(m for _, m in samples):7.1f} MB, at a tenth of the demand "
+                      f"{max(early):7.1f} MB, at its end {max(late):7.1f} MB")
+            clock = result["clock"]
+            print(f"  wall per step: {per_step_ms(clock, 0.0, duration / 10):.2f} ms over the first tenth, "
+                  f"{per_step_ms(clock, duration * 0.9, duration):.2f} ms over the last tenth of the demand")
+
+
+if __name__ == "__main__":
+    main()
