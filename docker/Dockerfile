@@ -7,15 +7,16 @@ FROM ros:jazzy-ros-base
 
 RUN apt-get update \
     && apt-get install -y --no-install-recommends \
-       python3-pip python3-numpy python3-yaml python3-matplotlib python3-pytest python3-hypothesis \
+       python3-pip \
        ros-jazzy-rosbag2-storage-mcap ros-jazzy-rosbag2-py ros-jazzy-visualization-msgs \
        tmux iproute2 \
     && rm -rf /var/lib/apt/lists/*
 
-# SUMO, rosbags and the learning environment's PettingZoo at the versions pinned in requirements.lock
-RUN pip3 install --no-cache-dir --break-system-packages \
-       eclipse-sumo==1.28.0 libsumo==1.28.0 sumolib==1.28.0 traci==1.28.0 rosbags==0.11.9 \
-       pettingzoo==1.27.0 gymnasium==1.3.0 farama-notifications==0.0.6
+# every other Python package at the version requirements.lock pins (SUMO, numpy, rosbags, matplotlib, SALib, Dask,
+# PettingZoo, the test tools): the lock less what the ROS image has from apt (docker/image_requirements.py)
+COPY requirements.lock docker/image_requirements.py /tmp/rampgame/
+RUN python3 /tmp/rampgame/image_requirements.py /tmp/rampgame/requirements.lock > /tmp/rampgame/image.txt \
+    && pip3 install --no-cache-dir --break-system-packages --no-deps -r /tmp/rampgame/image.txt
 
 WORKDIR /rampgame
 COPY . /rampgame

@@ -74,6 +74,19 @@ def test_ttc_is_the_closing_pair_in_one_lane_with_a_5_m_car():
     assert math.isinf(MetricsCollector(DT, 89.0).result(MOVES)["safety"]["min_ttc_s"])
 
 
+def test_ttc_pairs_vehicles_of_one_lane_only_whatever_lies_between_them_in_the_other():
+    # lane 0: a (0 m, 10 m/s) behind b (25 m, 5 m/s): gap 20 m, closing 5 m/s, TTC 4 s. Lane 1: c (10 m, 2 m/s)
+    # between them in s, behind d (100 m, 20 m/s): opening. Sorted by lane then s, b and c are neighbours with
+    # c slower (closing 3 m/s at a gap of 10 - 25 - 5 = -20 m): a pair across lanes, never a TTC; sorted by s
+    # first, a and b are no neighbours at all.
+    collector = MetricsCollector(DT, 89.0)
+    _run(collector, range(2), lambda k: [("c", 0, 1, 10.0, 2.0, False), ("a", 0, 0, 0.0, 10.0, False),
+                                         ("d", 0, 1, 100.0, 20.0, True), ("b", 0, 0, 25.0, 5.0, False)])
+    safety = collector.result(MOVES)["safety"]
+    assert safety["min_ttc_s"] == pytest.approx(4.0)
+    assert safety["low_ttc_vehicle_steps"] == 0
+
+
 def test_merges_are_where_a_ramp_vehicle_left_the_ramp_lane_and_within_the_zone_means_before_its_end():
     # three ramp vehicles leave lane -1 at s = 30, 88.9 and 89.0 (the zone is [0, 89)); a fourth never does
     merge_at = {"ramp.1": 30.0, "ramp.2": 88.9, "ramp.3": 89.0}
