@@ -17,7 +17,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import StrategyConfig
 from sumo_bridge.scenario_run import ScenarioRun

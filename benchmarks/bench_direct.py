@@ -20,8 +20,8 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
-from rampgame_bringup.direct import DirectAgents
-from rampgame_bringup.runner import RunConfig
+from rampgame_run.direct import DirectAgents
+from rampgame_run.runner import RunConfig
 from sumo_bridge.metrics import MetricsCollector
 from sumo_bridge.scenario_run import ScenarioRun
 

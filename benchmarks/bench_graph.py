@@ -15,7 +15,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
-from rampgame_bringup.runner import RunConfig, run_direct_mode, run_ros_mode
+from rampgame_run.runner import RunConfig, run_direct_mode, run_ros_mode
 
 MODES = {"direct": ("direct", "processes"), "composed": ("ros", "composed"), "processes": ("ros", "processes")}
 

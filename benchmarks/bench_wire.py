@@ -27,7 +27,7 @@ import rclpy
 from rampgame_msgs.msg import CavCommands, RadarDetections, StepInfo, VehicleStates
 from rclpy.experimental import EventsExecutor
 
-from rampgame_bringup.direct import DirectAgents
+from rampgame_run.direct import DirectAgents
 from rampgame_wire.cdr import to_message
 from rampgame_wire.conversions import codec_of, command_batch, decode, radar_detections, step_info, vehicle_states
 from rampgame_wire.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_RADAR, TOPIC_STEP

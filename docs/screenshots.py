@@ -21,7 +21,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
 from rampgame_observers.bag import read_messages  # noqa: E402
-from rampgame_bringup.direct import DirectAgents, run_direct  # noqa: E402
+from rampgame_run.direct import DirectAgents, run_direct  # noqa: E402
 from rampgame_wire.protocol import TOPIC_MARKERS  # noqa: E402
 from sumo_bridge.scenario_run import ScenarioRun, StepData  # noqa: E402
 from sumo_bridge.scenario import ScenarioConfig  # noqa: E402

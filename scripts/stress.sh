@@ -17,7 +17,7 @@ out=${STRESS_OUT:-results/stress}
 seeds=${STRESS_SEEDS:-1,2,3,4,5}
 extra_seeds=${STRESS_EXTRA_SEEDS:-1,2}
 common=(--duration "${STRESS_DURATION:-1800}" --mode "${STRESS_MODE:-direct}" --jobs "${STRESS_JOBS:-$(nproc)}")
-configs=src/rampgame_bringup/config/stress
+configs=src/rampgame_experiments/config/stress
 
 campaign() {  # NAME SWEEP-ARGS...: one sweep; a failed run is reported by the sweep and the campaign goes on
   local name=$1

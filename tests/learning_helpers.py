@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rampgame_bringup.training import initial_mean
+from rampgame_learning.training import initial_mean
 from rampgame_cav.strategy.features import FEATURE_SIZE
 from rampgame_cav.strategy.network import PolicyNetwork
 

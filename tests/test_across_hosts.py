@@ -17,7 +17,7 @@ from pathlib import Path
 
 import pytest
 
-from rampgame_bringup.runner import RunConfig, ros_parameter_file, run_direct_mode
+from rampgame_run.runner import RunConfig, ros_parameter_file, run_direct_mode
 from ros_helpers import installed_executable as executable
 
 SUBNET = "10.231.{}.{}"  # a private /24 of the test's own making, inside the namespaces only

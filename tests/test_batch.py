@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_cav.strategy import GameTheoryStrategy, Geometry, Origin, StrategyConfig
 from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, PerVehicleBatch, RadarRows
 from sumo_bridge.scenario_run import ScenarioRun

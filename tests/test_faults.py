@@ -21,8 +21,8 @@ from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
-from rampgame_bringup.analysis import metrics_from_bag
-from rampgame_bringup.runner import RunConfig, ros_parameter_file
+from rampgame_experiments.analysis import metrics_from_bag
+from rampgame_run.runner import RunConfig, ros_parameter_file
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import installed_executable as executable, spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode

@@ -15,7 +15,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from conftest import REPO
-from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_run.direct import DirectAgents, run_direct
 from sumo_bridge.metrics import MetricsCollector
 from rampgame_fuel import FuelModel
 from rampgame_cav.fleet_node import CavFleetNode

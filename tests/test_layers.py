@@ -56,7 +56,35 @@ def _project_edges() -> dict[str, set[str]]:
 
 def test_the_project_has_its_packages_modules():
     assert {"rampgame_cav.strategy.game_theory", "sumo_bridge.lockstep", "rampgame_fuel.movestar",
-            "rampgame_observers.recorder_node", "rampgame_bringup.graph"} <= set(MODULES)
+            "rampgame_observers.recorder_node", "rampgame_run.graph"} <= set(MODULES)
+
+
+# What each package may not import, by job (docs/architecture.md): the nodes and what they stand on know nothing of
+# runs, experiments, learning or the command; one run knows nothing of what is made of runs; the experiments and
+# the learning bench stand side by side on runs; the command (rampgame_bringup) is imported by nobody.
+HARNESS = ("rampgame_run", "rampgame_experiments", "rampgame_learning", "rampgame_bringup")
+NEVER_IMPORTS = {
+    **{package: HARNESS for package in ("rampgame_wire", "rampgame_fuel", "sumo_bridge", "rampgame_cav",
+                                        "rampgame_observers")},
+    "rampgame_run": ("rampgame_experiments", "rampgame_learning", "rampgame_bringup"),
+    "rampgame_experiments": ("rampgame_learning", "rampgame_bringup"),
+    "rampgame_learning": ("rampgame_experiments", "rampgame_bringup"),
+}
+
+
+@pytest.mark.parametrize("package", sorted(NEVER_IMPORTS))
+def test_a_package_imports_nothing_above_its_job(package):
+    offenders = [f"{module} imports {name}" for module, path in MODULES.items()
+                 if module.split(".")[0] == package
+                 for name in sorted(_imports(path)) if name.split(".")[0] in NEVER_IMPORTS[package]]
+    assert not offenders, "\n".join(offenders)
+    assert {m.split(".")[0] for m in MODULES} >= set(NEVER_IMPORTS)  # every package of the rules exists
+
+
+def test_the_bringup_is_how_the_system_starts_and_holds_no_library_code():
+    # the rampgame command (a parser over each package's subcommands) and the launch file: nothing else
+    assert {m for m in MODULES if m.startswith("rampgame_bringup")} == {"rampgame_bringup", "rampgame_bringup.cli"}
+    assert len(MODULES["rampgame_bringup.cli"].read_text().splitlines()) < 80
 
 
 def test_no_import_cycle_among_the_projects_modules():

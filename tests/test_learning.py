@@ -13,9 +13,9 @@ from pettingzoo.test import parallel_api_test
 
 from conftest import REPO
 from learning_helpers import random_policy
-from rampgame_bringup.direct import DirectAgents, run_direct
-from rampgame_bringup.merging_env import EnvConfig, MergingEnv
-from rampgame_bringup.training import TrainConfig, run_episode, train
+from rampgame_run.direct import DirectAgents, run_direct
+from rampgame_learning.merging_env import EnvConfig, MergingEnv
+from rampgame_learning.training import TrainConfig, run_episode, train
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.policy import network_action
 from rampgame_fuel import FuelModel

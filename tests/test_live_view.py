@@ -18,7 +18,7 @@ from rampgame_observers.dashboard import Dashboard
 from rampgame_observers.keyboard import Pedals, split_keys
 from rampgame_observers.markers import FALLBACK_RGBA, HUMAN_RGBA, ROLE_RGBA, VehicleView, game_markers
 from rampgame_observers.markers_node import GameMarkersNode
-from rampgame_bringup.merge_plots import merges, read_tracks
+from rampgame_experiments.merge_plots import merges, read_tracks
 from rampgame_observers.recorder_node import RecorderNode
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import spin_until

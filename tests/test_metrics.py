@@ -7,8 +7,8 @@ import json
 import numpy as np
 import pytest
 
-from rampgame_bringup.report import mean_ci
-from rampgame_bringup.runner import RunConfig, run_direct_mode
+from rampgame_experiments.report import mean_ci
+from rampgame_run.runner import RunConfig, run_direct_mode
 from rampgame_fuel import FuelModel
 from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.metrics import TRAJECTORIES_FILE, MetricsCollector, tripinfo_summary

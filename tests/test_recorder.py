@@ -10,7 +10,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.serialization import serialize_message
 
-from rampgame_bringup.analysis import metrics_from_bag
+from rampgame_experiments.analysis import metrics_from_bag
 from rampgame_observers.bag import BagWriter, read_messages
 from rampgame_observers.recorder_node import PER_STEP, RECORDED, RecorderNode
 from rampgame_wire import protocol as p

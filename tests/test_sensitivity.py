@@ -9,8 +9,10 @@ import subprocess
 import numpy as np
 import pytest
 
-from rampgame_bringup.cli import default_factors_file, main
-from rampgame_bringup.sensitivity import RESPONSES, Factor, analyse, baseline_part, design, load_factors, variants_of
+from rampgame_bringup.cli import main
+from rampgame_experiments.commands import default_factors_file
+from rampgame_experiments.sensitivity import (RESPONSES, Factor, analyse, baseline_part, design, load_factors,
+                                              variants_of)
 
 
 def test_a_factor_maps_a_point_to_its_parameter_value():
@@ -25,8 +27,8 @@ def test_a_factor_maps_a_point_to_its_parameter_value():
 
 
 def test_the_shipped_factors_are_valid_parameters_over_their_whole_ranges(tmp_path):
-    from rampgame_bringup.overrides import apply
-    from rampgame_bringup.runner import RunConfig
+    from rampgame_experiments.overrides import apply
+    from rampgame_run.runner import RunConfig
 
     factors = load_factors(default_factors_file())
     assert len(factors) >= 12 and all(f.why for f in factors)

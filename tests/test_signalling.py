@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from rampgame_bringup.direct import DirectAgents, run_direct
+from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_wire.enums import Origin
 from sumo_bridge.scenario_run import ScenarioRun, RunCounters
 from sumo_bridge.demand import CAV_TYPE, Departure, DemandSpec, VehicleParameters, routes_xml

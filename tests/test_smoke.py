@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from rampgame_bringup.smoke import run_smoke
+from rampgame_run.smoke import run_smoke
 
 
 def test_smoke_inserts_and_clears_every_vehicle(tmp_out):

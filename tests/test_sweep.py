@@ -10,8 +10,8 @@ import time
 
 from conftest import REPO
 
-from rampgame_bringup.runner import RunConfig
-from rampgame_bringup.sweep import SweepSpec
+from rampgame_run.runner import RunConfig
+from rampgame_experiments.sweep import SweepSpec
 
 
 def _sweep(*args: str, env: dict | None = None) -> subprocess.CompletedProcess:
@@ -71,8 +71,8 @@ def test_bad_input_is_exit_code_2_and_writes_nothing(tmp_path):
 
 
 def test_safety_table_gains_against_the_grid_baseline(tmp_path):
-    from rampgame_bringup.safety import safety_report
-    from rampgame_bringup.results import CSV_COLUMNS, write_csv
+    from rampgame_experiments.safety import safety_report
+    from rampgame_run.results import CSV_COLUMNS, write_csv
 
     def row(p, ramp, mainline, **extra):
         values = {c: 0 for c in CSV_COLUMNS}
@@ -155,7 +155,7 @@ def test_a_grid_per_variant_with_the_overrides_in_results_and_report(tmp_path):
 
 
 def test_a_sweep_says_how_long_it_will_take_before_it_starts(tmp_path):
-    from rampgame_bringup.sweep import RUN_SECONDS, estimate
+    from rampgame_experiments.sweep import RUN_SECONDS, estimate
 
     base = RunConfig.cell(3400.0, 0.0, 1, tmp_path, mode="direct")
     spec = SweepSpec({"game_theory": base}, (1400.0, 3400.0), (0.0, 0.3), (1, 2, 3, 4, 5), tmp_path, jobs=2)

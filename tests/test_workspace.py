@@ -11,7 +11,8 @@ import pytest
 
 from conftest import REPO
 
-PACKAGES = ["rampgame_wire", "rampgame_cav", "sumo_bridge", "rampgame_bringup"]
+PACKAGES = ["rampgame_wire", "rampgame_cav", "sumo_bridge", "rampgame_run", "rampgame_experiments", "rampgame_learning",
+            "rampgame_bringup"]
 
 
 def _declared_executables() -> list[tuple[str, str]]:
@@ -75,7 +76,7 @@ def test_env_sourced_by_a_relative_path_works_from_any_folder(tmp_path):
     script = (f"cd {REPO.parent} && source ./{REPO.name}/scripts/env.sh && cd {elsewhere} && "
               "rampgame --help >/dev/null && rampgame_exec rampgame_bringup rampgame smoke --help >/dev/null && "
               "echo shell-still-open && env -u RAMPGAME_REPO python -c "
-              "'from rampgame_bringup.graph import executable; print(*executable(\"sumo_bridge\", \"sumo_bridge\"))'")
+              "'from rampgame_run.graph import executable; print(*executable(\"sumo_bridge\", \"sumo_bridge\"))'")
     result = subprocess.run(["bash", "-c", script], capture_output=True, text=True, timeout=120,
                             env={k: v for k, v in os.environ.items() if k != "RAMPGAME_REPO"})
     assert result.returncode == 0, result.stderr

@@ -3,23 +3,13 @@
 <package format="3">
   <name>rampgame_bringup</name>
   <version>0.1.0</version>
-  <description>The experiment harness of rampgame: the rampgame command line, one run in direct mode or as the ROS graph (specified once), sweeps, reports, the sensitivity study.</description>
+  <description>How rampgame starts: the rampgame command (a parser over the subcommands of the run, experiments and learning packages) and the launch file of a run's graph.</description>
   <maintainer email="dev@rampgame.invalid">rampgame developers</maintainer>
   <license>Apache-2.0</license>
 
-  <exec_depend>rampgame_cav</exec_depend>
-  <exec_depend>sumo_bridge</exec_depend>
-  <exec_depend>rampgame_observers</exec_depend>
-  <exec_depend>rampgame_msgs</exec_depend>
-  <exec_depend>rampgame_wire</exec_depend>
-  <exec_depend>rampgame_fuel</exec_depend>
-  <exec_depend>rclpy</exec_depend>
-  <exec_depend>visualization_msgs</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
-  <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>rampgame_run</exec_depend>
+  <exec_depend>rampgame_experiments</exec_depend>
+  <exec_depend>rampgame_learning</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

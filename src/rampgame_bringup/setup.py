@@ -11,20 +11,17 @@ setup(
     data_files=[
         ("share/ament_index/resource_index/packages", ["resource/" + package_name]),
         ("share/" + package_name, ["package.xml"]),
-        ("share/" + package_name + "/config", glob("config/*.yaml")),
-        ("share/" + package_name + "/config/stress", glob("config/stress/*.yaml")),
         ("share/" + package_name + "/launch", glob("launch/*.launch.py")),
     ],
     install_requires=["setuptools"],
     zip_safe=True,
     maintainer="rampgame developers",
     maintainer_email="dev@rampgame.invalid",
-    description="The experiment harness of rampgame: the rampgame command, runs, sweeps, the graph, reports, studies.",
+    description="How rampgame starts: the rampgame command (a parser over each package's subcommands), the launch.",
     license="Apache-2.0",
     entry_points={
         "console_scripts": [
             "rampgame = rampgame_bringup.cli:main",
-            "composed_graph = rampgame_bringup.composed:main",
         ],
     },
 )

@@ -3,7 +3,7 @@
 Each step a CAV's :class:`PolicyStrategy` *perceives* (the track memory of the game, then the observation vector
 of :mod:`rampgame_cav.strategy.features`) and *acts* on an action ``[acceleration, merge request]``: from its
 network (``--strategy policy:FILE``) or, during training, from the environment's caller
-(:mod:`rampgame_bringup.merging_env`), through the same code. The filter around the action is the game's own:
+(:mod:`rampgame_learning.merging_env`), through the same code. The filter around the action is the game's own:
 
 * the acceleration is at most the car-following bound (speed tracking and Eq. 1 behind the own lane's leader),
   clamped to the vehicle's range: the policy may brake or yield, never close in faster than Eq. 1 allows;

@@ -1,6 +1,6 @@
 """The paper's grid: every (demand, penetration, seed) as a run in a fresh process of its own, for one
 strategy or several side by side (the all-legacy baseline, which runs no strategy, once for all), and
-once per variant of the parameters (``--set``, variant files: :mod:`rampgame_bringup.overrides`).
+once per variant of the parameters (``--set``, variant files: :mod:`rampgame_experiments.overrides`).
 
 Runs go in parallel (``jobs`` local processes, or the workers of a Dask distributed scheduler
 with ``cluster``), each ROS run on a DDS domain of its own; a run that fails is reported with
@@ -27,10 +27,10 @@ from pathlib import Path
 
 import yaml
 
-from rampgame_bringup.fresh_process import start_run
-from rampgame_bringup.overrides import Variant, apply
-from rampgame_bringup.results import VARIANTS_FILE, row_of, write_csv
-from rampgame_bringup.runner import RunConfig
+from rampgame_run.fresh_process import start_run
+from rampgame_experiments.overrides import Variant, apply
+from rampgame_run.results import VARIANTS_FILE, row_of, write_csv
+from rampgame_run.runner import RunConfig
 from rampgame_cav.strategy.registry import strategy_folder
 
 

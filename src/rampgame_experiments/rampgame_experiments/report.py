@@ -14,8 +14,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from rampgame_bringup.overrides import describe, load_variants  # noqa: E402
-from rampgame_bringup.results import VARIANTS_FILE, read_csv  # noqa: E402
+from rampgame_experiments.overrides import describe, load_variants  # noqa: E402
+from rampgame_run.results import VARIANTS_FILE, read_csv  # noqa: E402
 
 LEVELS = {3400.0: "Congested", 2400.0: "Moderate", 1400.0: "Light"}
 PENETRATIONS = (0.0, 0.3, 0.7, 1.0)

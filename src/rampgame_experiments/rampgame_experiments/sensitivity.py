@@ -1,7 +1,7 @@
 """What decides the size of the gains: Morris elementary effects over the inputs the paper does not give.
 
 The design (SALib's Morris sampler) is a set of trajectories through the factors' ranges; each point of a
-trajectory is a variant of the parameters (:mod:`rampgame_bringup.overrides`) and runs as a sweep of the
+trajectory is a variant of the parameters (:mod:`rampgame_experiments.overrides`) and runs as a sweep of the
 congested row: the runs with CAVs at every point, the run without CAVs once per distinct setting of the
 inputs it depends on (a CAV-side factor leaves it as it is). Trajectory ``t`` runs on seed ``seed + t``: the
 points of one trajectory share their traffic (common random numbers), the trajectories sample the seeds.
@@ -26,9 +26,9 @@ from typing import Any
 import numpy as np
 import yaml
 
-from rampgame_bringup.overrides import apply
-from rampgame_bringup.runner import RunConfig
-from rampgame_bringup.sweep import SweepSpec, run_sweep
+from rampgame_experiments.overrides import apply
+from rampgame_run.runner import RunConfig
+from rampgame_experiments.sweep import SweepSpec, run_sweep
 
 CAV_SIDE = ("strategy.", "radar.", "v2v.")  # inputs a run without CAVs does not depend on
 PENETRATIONS = (0.3, 0.7, 1.0)

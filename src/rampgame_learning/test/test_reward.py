@@ -7,7 +7,7 @@ import math
 import numpy as np
 import pytest
 
-from rampgame_bringup.reward import RewardConfig, step_rewards, time_to_collision_ahead
+from rampgame_learning.reward import RewardConfig, step_rewards, time_to_collision_ahead
 from rampgame_fuel import FuelModel
 from rampgame_wire.records import RadarReturns, StepData
 

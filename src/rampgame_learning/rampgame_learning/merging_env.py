@@ -7,7 +7,7 @@ channel and the bridge's checks are direct mode's. An agent observes the vector 
 :mod:`rampgame_cav.strategy.features` and acts with ``[acceleration m/s^2, merge request]``; its action goes
 through :class:`~rampgame_cav.strategy.policy.PolicyStrategy`'s safety filter, the code ``--strategy
 policy:FILE`` runs, so a policy trained here drives the same way in a sweep and in the ROS graph. Steps in which
-no CAV is active are simulated without returning. Rewards: :mod:`rampgame_bringup.reward`. A seed gives the
+no CAV is active are simulated without returning. Rewards: :mod:`rampgame_learning.reward`. A seed gives the
 same episode bit for bit.
 """
 
@@ -24,9 +24,9 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from rampgame_bringup.direct import DirectChannel
-from rampgame_bringup.reward import RewardConfig, step_rewards
-from rampgame_bringup.runner import RunConfig
+from rampgame_run.direct import DirectChannel
+from rampgame_learning.reward import RewardConfig, step_rewards
+from rampgame_run.runner import RunConfig
 from rampgame_cav.runtime import AgentStep
 from rampgame_cav.strategy import Observation, StrategyConfig
 from rampgame_cav.strategy.batch import detections_of, ego_of
@@ -67,7 +67,7 @@ class MergingEnv(ParallelEnv):
     metadata = {"name": "rampgame_merging_v0", "render_modes": []}
 
     def __init__(self, config: EnvConfig | None = None, observe: Callable[[StepData], None] | None = None) -> None:
-        """``observe`` sees every step's data, as in :func:`~rampgame_bringup.direct.run_direct` (metrics)."""
+        """``observe`` sees every step's data, as in :func:`~rampgame_run.direct.run_direct` (metrics)."""
         self.config = config or EnvConfig()
         self._observe = observe
         self._fuel = FuelModel.load()

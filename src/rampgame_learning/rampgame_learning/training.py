@@ -3,7 +3,7 @@
 Each generation draws ``population`` parameter vectors around the current mean (the mean itself is the first,
 so the search never loses it), runs each on the same episodes (common random numbers: the generation's demand
 seeds, one episode per penetration), and moves the mean and the spread to those of the best ``elite`` ones. The
-fitness of a candidate is its episodes' reward per CAV-second (:mod:`rampgame_bringup.reward`): the speed term
+fitness of a candidate is its episodes' reward per CAV-second (:mod:`rampgame_learning.reward`): the speed term
 is then the CAVs' time-mean speed over the desired speed, whatever their number. The training seeds start at
 ``TRAINING_SEED_BASE``, away from the evaluation seeds (1-5). The same ``seed`` and settings give the same policy
 bit for bit, with any number of jobs. docs/learning.md has the method, the command and what it made.
@@ -21,7 +21,7 @@ from pathlib import Path
 
 import numpy as np
 
-from rampgame_bringup.merging_env import EnvConfig, MergingEnv
+from rampgame_learning.merging_env import EnvConfig, MergingEnv
 from rampgame_cav.strategy.features import FEATURE_SIZE
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.policy import network_action

@@ -20,9 +20,9 @@ from typing import TypeVar
 
 import yaml
 
-from rampgame_bringup.direct import DirectAgents, run_direct
-from rampgame_bringup.graph import PARAMS_FILE, SPEC_FILE, RunningGraph, fleet_names, graph_of, observer_names, start
-from rampgame_bringup.results import write_json
+from rampgame_run.direct import DirectAgents, run_direct
+from rampgame_run.graph import PARAMS_FILE, SPEC_FILE, RunningGraph, fleet_names, graph_of, observer_names, start
+from rampgame_run.results import write_json
 from rampgame_cav.strategy import StrategyConfig, strategy_factory
 from rampgame_wire.config import flatten
 from rampgame_wire.records import StepData
@@ -246,7 +246,7 @@ def reserved_domain(config: RunConfig) -> Iterator[int]:
 
 
 def run_ros_mode(config: RunConfig) -> dict:
-    """The graph (:mod:`rampgame_bringup.graph`: one process per node, or composed), then metrics from its outputs."""
+    """The graph (:mod:`rampgame_run.graph`: one process per node, or composed), then metrics from its outputs."""
     start = time.monotonic()
     config.out.mkdir(parents=True, exist_ok=True)
     with reserved_domain(config) as domain, open(config.out / "graph.log", "w") as log:

@@ -13,8 +13,8 @@ import math
 import statistics
 from pathlib import Path
 
-from rampgame_bringup.report import cell_values
-from rampgame_bringup.results import read_csv
+from rampgame_experiments.report import cell_values
+from rampgame_run.results import read_csv
 
 BASELINE_CAMPAIGN = "grid"
 

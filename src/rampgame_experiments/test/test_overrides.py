@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import pytest
 
-from rampgame_bringup.overrides import apply, canonical_key, describe, grid_of, load_variants, parse_set
-from rampgame_bringup.runner import RunConfig
+from rampgame_experiments.overrides import apply, canonical_key, describe, grid_of, load_variants, parse_set
+from rampgame_run.runner import RunConfig
 
 
 def test_values_are_yaml_scalars_or_a_yaml_list():

@@ -1,6 +1,6 @@
 """The ``composed_graph`` executable: the whole graph as nodes of one process on one executor.
 
-The nodes of a :class:`~rampgame_bringup.graph.GraphSpec` (the one ``rampgame run --mode ros`` starts one process
+The nodes of a :class:`~rampgame_run.graph.GraphSpec` (the one ``rampgame run --mode ros`` starts one process
 each with ``--graph processes``), composed as in ros2/examples ``executors/composed.py``: still over DDS topics,
 so the lockstep, the V2V and the bag are those of the separate processes, and the metrics equal them bit for
 bit (tests/test_graph.py). Every node reads the one parameter file given with ``--ros-args --params-file``,
@@ -20,7 +20,7 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 from rclpy.utilities import remove_ros_args
 
-from rampgame_bringup.graph import GraphSpec
+from rampgame_run.graph import GraphSpec
 from rampgame_cav.fleet_node import CavFleetNode
 from rampgame_observers.dashboard import DashboardNode
 from rampgame_observers.markers_node import GameMarkersNode

@@ -1,11 +1,11 @@
 """The ROS graph of a run, specified once and started three ways.
 
-:func:`graph_of` turns a :class:`~rampgame_bringup.runner.RunConfig` into a :class:`GraphSpec`: the nodes (the
+:func:`graph_of` turns a :class:`~rampgame_run.runner.RunConfig` into a :class:`GraphSpec`: the nodes (the
 recorder with a bag, N fleets, the markers and the dashboard when asked for, the bridge last), each with its
 package, executable, name and the parameters it takes over the one parameter file every node reads. That
 specification is then started as one process per node (:func:`start_processes`, as ``ros2 run`` starts
 them), as every node in one process on one executor (the ``composed_graph`` executable builds them from the
-same specification: :mod:`rampgame_bringup.composed`), or, where ROS 2's launch exists (the Docker image), as
+same specification: :mod:`rampgame_run.composed`), or, where ROS 2's launch exists (the Docker image), as
 a launch description (:func:`launch_description`, ``launch/graph.launch.py``). ``rampgame run --mode ros``
 writes the specification next to the parameter file (``graph.json``); ``rampgame launch DIR/graph.json``
 starts it again by hand.
@@ -158,7 +158,7 @@ def start(spec: GraphSpec, log: IO, env: dict[str, str] | None = None) -> Runnin
     env = dict(os.environ if env is None else env)
     if spec.composed:
         spec_file = spec.write(spec.out / SPEC_FILE)
-        command = [*executable("rampgame_bringup", "composed_graph"), "--spec", str(spec_file), "--ros-args",
+        command = [*executable("rampgame_run", "composed_graph"), "--spec", str(spec_file), "--ros-args",
                    "--params-file", str(spec.params)]
         dashboard = any(n.executable == "run_dashboard" for n in spec.nodes)
         process = subprocess.Popen(command, stdout=log, stderr=None if dashboard else subprocess.STDOUT, env=env)
@@ -188,7 +188,7 @@ def launch_description(spec: GraphSpec):
     from launch_ros.actions import Node as LaunchNode
 
     if spec.composed:
-        return LaunchDescription([LaunchNode(package="rampgame_bringup", executable="composed_graph",
+        return LaunchDescription([LaunchNode(package="rampgame_run", executable="composed_graph",
                                              arguments=["--spec", str(spec.write(spec.out / SPEC_FILE))],
                                              parameters=[str(spec.params)], output="screen")])
     return LaunchDescription([LaunchNode(package=n.package, executable=n.executable, name=n.name,

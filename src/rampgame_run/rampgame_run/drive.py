@@ -14,8 +14,8 @@ import shutil
 import subprocess
 import time
 
-from rampgame_bringup.graph import RunningGraph, executable
-from rampgame_bringup.runner import RunConfig, reserved_domain, ros_metrics, run_graph
+from rampgame_run.graph import RunningGraph, executable
+from rampgame_run.runner import RunConfig, reserved_domain, ros_metrics, run_graph
 from rampgame_wire.enums import Origin
 from sumo_bridge.demand import departures
 from sumo_bridge.scenario import ScenarioConfig
