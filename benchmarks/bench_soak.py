@@ -62,10 +62,15 @@ def sample_run(duration: float, args: argparse.Namespace, work: Path) -> dict:
 
 
 def per_step_ms(clock: list[tuple[float, float]], t0: float, t1: float, step: float = 0.02) -> float:
-    """Wall ms per simulated step between the reports nearest to sim times t0 and t1."""
-    inside = [c for c in clock if t0 <= c[0] <= t1] or clock
-    (s0, w0), (s1, w1) = inside[0], inside[-1]
-    return 1000.0 * (w1 - w0) / max(1.0, (s1 - s0) / step)
+    """Wall ms per simulated step from the last report at or before sim time t0 to the first at or after t1 (the
+    bridge reports every 10 s of wall time: a window spans at least two reports); NaN with fewer than two."""
+    if len(clock) < 2:
+        return float("nan")
+    first = max([c for c in clock if c[0] <= t0], default=clock[0])
+    last = min([c for c in clock if c[0] >= t1], default=clock[-1])
+    if last[0] <= first[0]:
+        first, last = clock[0], clock[-1]
+    return 1000.0 * (last[1] - first[1]) / ((last[0] - first[0]) / step)
 
 
 def main() -> None:
