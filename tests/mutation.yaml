@@ -36,3 +36,18 @@ modules:
     equivalent:
       xǁFuelModelǁload__mutmut_11: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
       xǁFuelModelǁload__mutmut_22: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
+  sumo_bridge/lockstep.py:
+    tests: [test/test_bridge_lockstep.py]
+    equivalent: {}
+  rampgame_cav/lockstep.py:
+    tests: [test/test_host_lockstep.py]
+    equivalent: {}
+  sumo_bridge/radar.py:
+    tests: [test/test_radar.py]
+    equivalent: {}
+  rampgame_wire/cdr.py:
+    tests: [test/test_cdr.py]
+    equivalent: {}
+  sumo_bridge/command_checks.py:
+    tests: [test/test_command_checks.py]
+    equivalent: {}

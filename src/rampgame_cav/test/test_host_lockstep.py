@@ -93,3 +93,60 @@ def test_the_mailbox_forgets_what_was_lost_on_the_way_after_a_while():
     assert mailbox.collect([("a", "b", INVITE, 5)], joined_at=0) is None
     assert mailbox.collect([("a", "c", INVITE, 5)], joined_at=0) is None
     assert math.isclose(_message("b", "a", 5).cost_lead, 0.4)
+
+
+def test_a_step_waits_for_its_radar_as_for_its_states():
+    assembler = StepAssembler(_ours)
+    assembler.add_record(StepNotice(0, ("ours.1",)))
+    assembler.add_states(0, "states 0")
+    assembler.add_radar(0, "radar 0")
+    assert assembler.next_ready().record.step == 0
+    assembler.add_record(StepNotice(1, ("ours.1",)))
+    assembler.add_states(1, "states 1")
+    assert assembler.next_ready() is None  # states without radar: not whole
+    assembler.add_radar(1, "radar 1")
+    assert assembler.next_ready().radar == "radar 1"
+
+
+def test_a_late_joiner_starts_where_it_holds_record_states_and_radar_not_where_it_misses_one():
+    # joined while step 5 went out: it got step 5's record and radar, not its states; step 6 whole
+    for missed in ("states", "radar"):
+        assembler = StepAssembler(_ours)
+        for step in (5, 6):
+            assembler.add_record(StepNotice(step, ("ours.1",)))
+            if not (step == 5 and missed == "states"):
+                assembler.add_states(step, f"states {step}")
+            if not (step == 5 and missed == "radar"):
+                assembler.add_radar(step, f"radar {step}")
+        ready = assembler.next_ready()
+        assert ready is not None and ready.record.step == 6 == assembler.first_step, missed
+
+
+def test_a_step_with_no_hosted_cav_has_an_empty_inbox_and_a_released_step_is_forgotten():
+    assembler = StepAssembler(_ours)
+    assembler.add_record(StepNotice(3, ("theirs.1",)))
+    assembler.add_states(3, "states 3")
+    assembler.add_radar(3, "radar 3")
+    ready = assembler.next_ready()
+    assert ready.hosted == [] and ready.inbox == {}
+    # nothing of a released step is kept (a run of hours must not keep every step's states)
+    assert (assembler._records, assembler._states, assembler._radar) == ({}, {}, {})
+
+
+def test_the_mailbox_waits_by_default_for_a_message_sent_at_step_0_and_counts_every_malformed_one():
+    mailbox = V2VMailbox()
+    key = ("ours.1", "other.1", INVITE, 0)
+    assert mailbox.collect([key]) is None  # due and not here yet: waited for, whatever its sent step
+    mailbox.put(key, _message("other.1", "ours.1", 0))
+    assert list(mailbox.collect([key])) == ["ours.1"]
+    mailbox.drop(("ours.1", "other.2", INVITE, 0))
+    mailbox.drop(("ours.1", "other.3", INVITE, 0))
+    assert mailbox.malformed == 2
+
+
+def test_a_malformed_message_is_remembered_as_lost_up_to_the_horizon_itself():
+    mailbox = V2VMailbox(keep_steps=100)
+    key = ("ours.1", "other.1", INVITE, 10)
+    mailbox.drop(key)
+    mailbox.forget_before(110)  # horizon 10: a message sent at step 10 is still within the memory
+    assert mailbox.collect([key]) == {}  # lost, not waited for

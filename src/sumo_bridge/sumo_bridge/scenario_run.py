@@ -21,6 +21,7 @@ import numpy as np
 from rampgame_wire.enums import FALLBACK_RGBA, ROLE_RGBA, Origin, Role, rgba_255
 from rampgame_wire.records import Command, Delivery, StepData
 
+from sumo_bridge.command_checks import clamped, held_speed, rejection
 from sumo_bridge.demand import CAV_TYPE, Departure, departures, routes_xml, with_human_driver
 from sumo_bridge.frame import MergeFrame, build_frame
 from sumo_bridge.network import build_network
@@ -136,18 +137,9 @@ class ScenarioRun:
     # -- stepping ---------------------------------------------------------------------
     def check(self, command: Command) -> str | None:
         """Why ``command`` cannot be applied at the current step, or None when it can."""
-        if command.step != self.current.step:
-            return f"stale step id {command.step} (current step {self.current.step})"
-        if command.vehicle_id not in self._cav_ids:
-            return f"{command.vehicle_id!r} is not a CAV of this scenario"
-        if command.vehicle_id not in self._samples:
-            return f"CAV {command.vehicle_id!r} is not in the network"
-        if not math.isfinite(command.acceleration):
-            return f"non-finite acceleration {command.acceleration}"
-        holder = self._lease.get(command.vehicle_id)
-        if holder is not None and holder != command.host:
-            return f"CAV {command.vehicle_id!r} is driven by host {holder!r}, not {command.host!r}"
-        return None
+        vehicle_id = command.vehicle_id
+        return rejection(command, self.current.step, vehicle_id in self._cav_ids, vehicle_id in self._samples,
+                         self._lease.get(vehicle_id))
 
     def advance(self, commands: list[Command], declared_v2v: list[tuple[str, str, int]] = ()) -> AppliedCommands:
         """Apply step k's commands and V2V declarations, step SUMO once, and expose step k+1."""
@@ -181,9 +173,8 @@ class ScenarioRun:
         return outcome
 
     def _apply(self, command: Command) -> None:
-        vehicles = self.scenario.vehicles
         a = command.acceleration
-        if min(vehicles.accel, max(-vehicles.decel, a)) != a:
+        if clamped(a, self.scenario.vehicles) != a:
             self.counters.clamped_commands += 1
         vehicle_id = command.vehicle_id
         sample = self._samples[vehicle_id]
@@ -205,9 +196,7 @@ class ScenarioRun:
         if vehicle_id not in self._controlled:
             self.sim.take_control(vehicle_id)
             self._controlled.add(vehicle_id)
-        vehicles = self.scenario.vehicles
-        a = min(vehicles.accel, max(-vehicles.decel, acceleration))
-        end_speed = min(vehicles.max_speed, max(0.0, sample.speed + a * self.scenario.bridge.step_length))
+        end_speed = held_speed(sample.speed, acceleration, self.scenario.vehicles, self.scenario.bridge.step_length)
         self.sim.command(vehicle_id, end_speed, lane_index)
         self._held[vehicle_id] = (self.frame.lane_tables[sample.edge][sample.lane_index], end_speed,
                                   lane_index is not None)

@@ -157,3 +157,27 @@ def test_a_cav_new_to_a_gone_hosts_partition_is_an_orphan_at_once(count):
     assert session.gone_hosts == {"dead"}
     session.begin_step(vehicles, entered=vehicles)
     assert session.orphans == set(mine)
+
+
+def test_a_host_marked_gone_stays_gone_when_another_host_misses_a_later_deadline():
+    clock = Clock()
+    session = _session(clock, {"a": "fleet_a", "b": "fleet_b"})
+    session.begin_step(["a", "b"], entered=["a", "b"])
+    session.answer("fleet_b", valid=["b"], commanded=["b"])
+    clock.now = 10.0
+    assert session.give_up() == (["a"], {"fleet_a"})
+    session.begin_step(["a", "b"], entered=[])
+    clock.now = 20.0
+    assert session.give_up() == (["b"], {"fleet_b"})  # a is an orphan already: not missing again
+    assert session.gone_hosts == {"fleet_a", "fleet_b"}
+
+
+def test_a_new_cav_of_a_partition_with_a_gone_and_a_live_fleet_belongs_to_the_live_one():
+    clock = Clock()
+    session = _session(clock)
+    session.answer("fleet_old", valid=[], commanded=[], partition=(0, 1))
+    session.answer("fleet_new", valid=[], commanded=[], partition=(0, 1))
+    session.gone_hosts.add("fleet_old")
+    assert session.owner("ramp.7") == "fleet_new"
+    session.begin_step(["ramp.7"], entered=["ramp.7"])
+    assert session.orphans == set()  # its fleet is alive: waited for, not an orphan
