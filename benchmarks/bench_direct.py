@@ -6,7 +6,8 @@ on the libsumo module) and each part of the rest: the vehicle records, the step'
 agents' decisions, applying the commands, the metrics. Prints each part per step and the full direct step's
 ratio to SUMO's step plus its read (the run's start, building the network and SUMO's loading, excluded).
 
-Run: ``source scripts/env.sh && python benchmarks/bench_direct.py --duration 300``.
+Run: ``source scripts/env.sh && python benchmarks/bench_direct.py --duration 300``; with ``--growth``, SUMO's cost and
+the rest per step at 1400, 3400 and 5100 veh/h (three lanes), each at 30 % and 100 % CAVs, in one invocation.
 """
 
 from __future__ import annotations
@@ -23,9 +24,12 @@ from typing import Any
 from rampgame_run.direct import DirectAgents
 from rampgame_run.runner import RunConfig
 from sumo_bridge.metrics import MetricsCollector
+from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.scenario_run import ScenarioRun
 
 TIMES: dict[str, float] = defaultdict(float)
+VEHICLES = [0]  # vehicle-steps seen by the last measure() (the vehicle records' sizes)
+REPO = Path(__file__).resolve().parents[1]
 
 
 def timed(name: str, function: Callable) -> Callable:
@@ -55,20 +59,26 @@ class Proxy:
         return getattr(self._wrapped, attribute)
 
 
-def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
-    parser.add_argument("--penetration", type=float, default=1.0, help="CAV share, 0..1 (default 1)")
-    parser.add_argument("--duration", type=float, default=300.0, help="demand window, s (default 300)")
-    args = parser.parse_args()
+def measure(demand: float, penetration: float, duration: float, scenario: ScenarioConfig | None = None
+            ) -> tuple[int, float, dict[str, float]]:
+    """One direct run, timed part by part: (steps, the whole loop's seconds, seconds per part)."""
+    TIMES.clear()
     with tempfile.TemporaryDirectory() as work:
-        config = RunConfig.cell(args.demand, args.penetration, 1, Path(work), args.duration)
+        config = RunConfig.cell(demand, penetration, 1, Path(work), duration, scenario)
         core = ScenarioRun(config.scenario, Path(work) / "sumo")
         api = core.sim._api
         core.sim._api = Proxy(api, {"simulationStep": "SUMO step"},
                               simulation=Proxy(api.simulation, {"getSubscriptionResults": "SUMO read, simulation"}),
                               vehicle=Proxy(api.vehicle, {"getAllSubscriptionResults": "SUMO read, vehicles"}))
-        core.sim.vehicles = timed("vehicle records", core.sim.vehicles)
+        read_vehicles = timed("vehicle records", core.sim.vehicles)
+
+        def vehicles() -> dict:
+            samples = read_vehicles()
+            VEHICLES[0] += len(samples)
+            return samples
+
+        VEHICLES[0] = 0
+        core.sim.vehicles = vehicles
         core._step_data = timed("step columns", core._step_data)
         core.radar.scan = timed("radar", core.radar.scan)
         collector = MetricsCollector(config.scenario.bridge.step_length, core.frame.merge_zone_length)
@@ -84,7 +94,6 @@ def main() -> None:
         total = time.perf_counter() - start
         core.close()
     read = TIMES["SUMO read, simulation"] + TIMES["SUMO read, vehicles"]
-    sumo = TIMES["SUMO step"] + read
     parts = {
         "SUMO step": TIMES["SUMO step"],
         "SUMO read": read,
@@ -97,6 +106,36 @@ def main() -> None:
         "metrics": TIMES["metrics"],
     }
     parts["loop"] = total - sum(parts.values())
+    return steps, total, parts
+
+
+# the growth grid (--growth): the two-lane road at three demands, the three-lane one above two lanes' capacity
+GROWTH = ((1400.0, "two lanes"), (3400.0, "two lanes"), (5100.0, "three lanes"))
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
+    parser.add_argument("--penetration", type=float, default=1.0, help="CAV share, 0..1 (default 1)")
+    parser.add_argument("--duration", type=float, default=300.0, help="demand window, s (default 300)")
+    parser.add_argument("--growth", action="store_true", help="instead: SUMO's share and the rest per step at 1400, "
+                        "3400 and (three lanes) 5100 veh/h, each at 30 %% and 100 %% CAVs, in this one invocation")
+    args = parser.parse_args()
+    if args.growth:
+        three = ScenarioConfig.from_yaml(REPO / "src" / "rampgame_experiments" / "config" / "stress" /
+                                         "three_lanes.yaml")
+        print(f"{args.duration:g} s of demand, seed 1; per step: SUMO's step and read, the rest, their ratio")
+        print(f"{'demand':>8} {'road':>12} {'CAVs':>5} {'vehicles':>9} {'SUMO us':>8} {'rest us':>8} {'ratio':>6}")
+        for demand, road in GROWTH:
+            for penetration in (0.3, 1.0):
+                steps, total, parts = measure(demand, penetration, args.duration,
+                                              three if road == "three lanes" else None)
+                sumo = parts["SUMO step"] + parts["SUMO read"]
+                print(f"{demand:>8g} {road:>12} {penetration:>5.0%} {VEHICLES[0] / steps:>9.1f} "
+                      f"{1e6 * sumo / steps:>8.1f} {1e6 * (total - sumo) / steps:>8.1f} {total / sumo:>6.2f}")
+        return
+    steps, total, parts = measure(args.demand, args.penetration, args.duration)
+    sumo = parts["SUMO step"] + parts["SUMO read"]
     print(f"{steps} steps, {args.demand:g} veh/h, {args.penetration:.0%} CAVs, seed 1, {args.duration:g} s of demand")
     print(f"{'part':>24} {'us/step':>9} {'share':>7}")
     for name, seconds in parts.items():
