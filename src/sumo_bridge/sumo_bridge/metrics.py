@@ -35,10 +35,37 @@ VEHICLES_FILE = "vehicles.json"  # the ramp vehicles of a graph run, for the cla
 ZONE_END_REACH = 10.0  # m: an unmerged ramp vehicle this close to the end of the merging zone is "at the end"
 
 
+class ExactSum:
+    """A running sum kept exactly, in constant memory: Shewchuk's non-overlapping partials (the algorithm behind
+    ``math.fsum``), so ``value()`` is the correctly rounded sum of everything added, the same float as ``math.fsum``
+    of the whole list would give, without keeping the list (a run of hours adds 200 values a second)."""
+
+    def __init__(self) -> None:
+        self._partials: list[float] = []
+
+    def add(self, x: float) -> None:
+        """Add one finite value."""
+        partials, i = self._partials, 0
+        for y in partials:
+            if abs(x) < abs(y):
+                x, y = y, x
+            high = x + y
+            low = y - (high - x)
+            if low:
+                partials[i] = low
+                i += 1
+            x = high
+        partials[i:] = [x]
+
+    def value(self) -> float:
+        """The correctly rounded sum."""
+        return math.fsum(self._partials)
+
+
 @dataclass
 class _ClassTotals:
-    distance: list[float] = field(default_factory=list)  # m, per step
-    time: list[float] = field(default_factory=list)      # s, per step
+    distance: ExactSum = field(default_factory=ExactSum)  # m, over the steps
+    time: ExactSum = field(default_factory=ExactSum)      # s, over the steps
 
 
 class MetricsCollector:
@@ -102,8 +129,8 @@ class MetricsCollector:
                 self._waiting_since.pop(vid, None)
         for o, speeds in per_class.items():
             totals = self._totals[CLASSES[o]]
-            totals.distance.append(math.fsum(speeds) * dt)
-            totals.time.append(len(speeds) * dt)
+            totals.distance.add(math.fsum(speeds) * dt)
+            totals.time.add(len(speeds) * dt)
         self._observe_ttc(np.asarray(lane), np.asarray(s), np.asarray(speed))
 
     def _finish_second(self) -> None:
@@ -159,7 +186,7 @@ class MetricsCollector:
         for o, name in CLASSES.items():
             vehicles = sorted(v for v, origin in self.origin.items() if origin == o)
             totals = self._totals[name]
-            distance, time = math.fsum(totals.distance), math.fsum(totals.time)
+            distance, time = totals.distance.value(), totals.time.value()
             out[name] = {
                 "vehicles": len(vehicles),
                 "avg_speed_mps": distance / time if time else math.nan,

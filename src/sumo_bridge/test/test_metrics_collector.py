@@ -250,3 +250,19 @@ def test_waits_of_humans_only_leave_the_cavs_at_zero_and_one_step_per_second_wor
     safety = collector.result(MOVES)["safety"]
     assert safety["max_zone_end_wait_s"] == 3.0 and safety["cav_max_zone_end_wait_s"] == 0.0
     assert collector.traces["main.1"] == [10.0, 11.0, 12.0, 13.0]
+
+
+def test_the_running_exact_sum_is_fsum_of_everything_added_bit_for_bit():
+    from sumo_bridge.metrics import ExactSum
+
+    rng = np.random.default_rng(11)
+    for values in (rng.uniform(0.0, 20.0, 5000) * 0.02, rng.normal(0.0, 1e6, 3000), [1e100, 1.0, -1e100, 1e-100],
+                   [0.1] * 10, [], [2.0 ** 53, 1.0, 1.0]):
+        total = ExactSum()
+        for v in values:
+            total.add(float(v))
+        assert total.value() == math.fsum(values)
+    naive = ExactSum()
+    for v in [0.1] * 10:
+        naive.add(v)
+    assert naive.value() == 1.0 != sum([0.1] * 10)  # exact, not the running float sum (0.9999999999999999)
