@@ -162,7 +162,8 @@ def estimate(spec: SweepSpec, cells: list[Cell]) -> str:
         rate = RUN_SECONDS.get((base.mode, base.graph), RUN_SECONDS[("ros", "processes")])
         seconds += rate * base.scenario.demand.duration / 1800.0 * max(cell.demand, 1400.0) / 3400.0
     hours = seconds / (1 if spec.cluster else spec.jobs) / 3600.0
-    span = f"{hours * 60:.0f} min" if hours < 2 else f"{hours:.1f} h" if hours < 48 else f"{hours / 24:.1f} days"
+    span = (f"{hours * 3600:.0f} s" if hours < 1 / 60 else f"{hours * 60:.0f} min" if hours < 2
+            else f"{hours:.1f} h" if hours < 48 else f"{hours / 24:.1f} days")
     where = f"the cluster at {spec.cluster}: about {span} of one core" if spec.cluster \
         else f"{spec.jobs} parallel run(s): about {span}"
     return (f"sweep: {len(cells)} runs, {len(todo)} to run on {where} at the measured rate of this 2-core "
