@@ -38,13 +38,30 @@ modules:
       xǁFuelModelǁload__mutmut_22: the shipped CSV files have no quoted line breaks, so newline="" changes nothing
   sumo_bridge/lockstep.py:
     tests: [test/test_bridge_lockstep.py]
-    equivalent: {}
+    equivalent:
+      xǁLockstepSessionǁ__init____mutmut_7: the bridge begins its first step (begin_step) before it ever asks complete(); nothing reads the value before
+      xǁLockstepSessionǁ__init____mutmut_9: the bridge begins its first step (begin_step sets the deadline) before it ever asks timed_out()
+      xǁLockstepSessionǁ__init____mutmut_10: the bridge begins its first step (begin_step sets the deadline) before it ever asks timed_out()
   rampgame_cav/lockstep.py:
     tests: [test/test_host_lockstep.py]
     equivalent: {}
   sumo_bridge/radar.py:
     tests: [test/test_radar.py]
-    equivalent: {}
+    equivalent:
+      xǁRadarǁscan__mutmut_4: the CAV indices come as integers; numpy keeps their integer type without dtype
+      xǁRadarǁscan__mutmut_6: the CAV indices come as integers; numpy keeps their integer type without dtype
+      xǁRadarǁscan__mutmut_24: a larger stride (5 instead of 4 times) keeps the lanes apart as well
+      xǁRadarǁscan__mutmut_29: a larger stride (+ 2 instead of + 1 m) keeps the lanes apart as well
+      xǁRadarǁscan__mutmut_33: astype(None) is float64, the type asked for
+      xǁRadarǁscan__mutmut_36: two vehicles of one lane at the same position cannot exist, so a sort that is not stable orders the same
+      xǁRadarǁscan__mutmut_38: two vehicles of one lane at the same position cannot exist, so a sort that is not stable orders the same
+      xǁRadarǁscan__mutmut_40: numpy reads the sort kind without regard to case
+      xǁRadarǁscan__mutmut_71: searchsorted's default side is "left"
+      xǁRadarǁscan__mutmut_124: a float mask of zeros and ones has the same nonzero entries as the boolean one
+      xǁRadarǁscan__mutmut_126: a float mask of zeros and ones has the same nonzero entries as the boolean one
+      xǁRadarǁscan__mutmut_137: numpy infers a reshape's one negative dimension whatever its value
+      xǁRadarǁscan__mutmut_144: numpy infers a reshape's one negative dimension whatever its value
+      xǁRadarǁscan__mutmut_161: a uniform draw exactly equal to the detection probability has probability 0
   rampgame_wire/cdr.py:
     tests: [test/test_cdr.py]
     equivalent: {}

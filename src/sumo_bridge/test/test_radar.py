@@ -169,3 +169,34 @@ def test_the_edges_of_the_radar_parameters_are_allowed():
                          ("lanes_covered", 3), ("detection_probability", 0.0), ("detection_probability", 1.0),
                          ("range_noise_std", 0.0)):
         RadarConfig(**{field: value})
+
+
+def _assert_empty_layout(returns, n_cav: int) -> None:
+    assert returns.first.tolist() == [0] * n_cav == returns.count.tolist()
+    assert returns.first.dtype == returns.count.dtype == np.uint32
+    assert returns.target.dtype == np.int64 and returns.sensor.dtype == np.uint8
+    for column in (returns.target, returns.sensor, returns.distance, returns.range_rate):
+        assert column.shape == (0,)
+    assert returns.distance.dtype == returns.range_rate.dtype == np.float64
+
+
+def test_no_cav_or_a_lone_vehicle_gives_the_empty_layout():
+    _assert_empty_layout(Radar(EXACT, seed=1).scan(np.array([5.0]), np.array([0]), np.array([20.0]), np.array([0])), 1)
+    s, lane, speed = np.array([0.0, 30.0, 60.0]), np.array([0, 0, 1]), np.full(3, 20.0)
+    _assert_empty_layout(Radar(EXACT, seed=1).scan(s, lane, speed, np.array([], dtype=np.int64)), 0)
+
+
+@pytest.mark.parametrize("front,rear,s", [
+    # a rear range of front + max|s| + 1 (31 m): any stride built with the ranges' difference is 0 here
+    (10.0, 31.0, [0.0, 8.0, 5.0, -20.0]),
+    # ranges below a metre with every vehicle within one
+    (0.3, 0.0, [0.0, 0.25, -0.95, 0.2]),
+])
+def test_lanes_stay_apart_whatever_the_ranges(front, rear, s):
+    cfg = RadarConfig(front_range=front, rear_range=rear, range_noise_std=0.0, range_rate_noise_std=0.0,
+                      detection_probability=1.0)
+    s, lane = np.array(s), np.array([0, 0, 1, LANE_RAMP])
+    seen = _seen(Radar(cfg, seed=1).scan(s, lane, np.full(4, 20.0), np.array([0])))
+    expected = {j: (Sensor.FRONT if s[j] > 0 else Sensor.REAR, float(s[j])) for j in range(1, 4)
+                if 0 < s[j] <= front or -rear <= s[j] <= 0}
+    assert seen == expected and 1 in seen  # the vehicle ahead in the ego's own lane is always there
