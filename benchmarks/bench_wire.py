@@ -21,20 +21,39 @@ import argparse
 import statistics
 import tempfile
 import time
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
+import numpy as np
 import rclpy
 from rampgame_msgs.msg import CavCommands, RadarDetections, StepInfo, VehicleStates
 from rclpy.experimental import EventsExecutor
 
 from rampgame_run.direct import DirectAgents
-from rampgame_wire.cdr import to_message
+from rampgame_wire.cdr import Codec
 from rampgame_wire.conversions import codec_of, command_batch, decode, radar_detections, step_info, vehicle_states
 from rampgame_wire.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_RADAR, TOPIC_STEP
 from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.scenario import ScenarioConfig
 
 KEEP_EVERY = 10
+
+
+def to_message(values: Mapping[str, Any], codec: Codec) -> Any:
+    """The typed message of field values in the codec's form (the typed side of the comparison)."""
+    message = codec.message_type()
+    for name, kind, _ in codec.fields:
+        value = values[name]
+        if kind == "header":
+            message.header.stamp.sec, message.header.stamp.nanosec, message.header.frame_id = value
+        elif kind == "array":
+            setattr(message, name, np.asarray(value).tolist())
+        elif kind == "strings":
+            setattr(message, name, list(value))
+        else:
+            setattr(message, name, value)
+    return message
 
 
 def capture(scenario: ScenarioConfig, work: Path) -> tuple[float, list[tuple]]:

@@ -9,7 +9,8 @@ from rampgame_msgs.msg import (CavCommands, GameInvitations, GameResponses, Rada
                                VehicleStates)
 from rclpy.serialization import deserialize_message, serialize_message
 
-from rampgame_wire.cdr import Codec, message_values, same_except_padding
+from cdr_helpers import message_values, same_except_padding
+from rampgame_wire.cdr import Codec
 
 TYPES = (VehicleStates, RadarDetections, StepInfo, CavCommands, GameInvitations, GameResponses, RunStatus)
 BOUNDS = {"uint8": (0, 255), "int8": (-128, 127), "uint32": (0, 2 ** 32 - 1), "int32": (-2 ** 31, 2 ** 31 - 1),
@@ -99,3 +100,47 @@ def test_a_string_sequence_read_again_at_another_offset_or_changed_is_read_right
         assert same_except_padding(ours, serialize_message(message), codec)
         assert list(codec.decode(ours)["id"]) == ids
         assert list(codec.decode(serialize_message(message))["id"]) == ids
+
+
+def _with_string(codec: Codec, marker: str) -> tuple[bytearray, int]:
+    """A valid CavCommands serialization holding ``marker`` once, and the byte position of its length."""
+    message = CavCommands(host=marker if marker.startswith("HOST") else "h", vehicle_id=["main.1", marker])
+    data = bytearray(codec.encode(message_values(message, codec)))
+    return data, bytes(data).index(marker.encode()) - 4
+
+
+@pytest.mark.parametrize("marker", ["HOSTX", "RAMPX"])  # a string field, a string in a sequence
+def test_a_malformed_string_is_a_clear_error_never_a_crash(marker):
+    codec = Codec(CavCommands)
+    data, at = _with_string(codec, marker)
+    assert marker in str(codec.decode(bytes(data)))
+    for name, corrupt in (("no length", lambda d: d.__setitem__(slice(at, at + 4), (0).to_bytes(4, "little"))),
+                          ("its NUL at the message's end", lambda d: d.__setitem__(
+                              slice(at, at + 4), (len(d) - at - 3).to_bytes(4, "little"))),
+                          ("past the end", lambda d: d.__setitem__(slice(at, at + 4), (10 ** 6).to_bytes(4, "little"))),
+                          ("not NUL-terminated", lambda d: d.__setitem__(at + 4 + len(marker), ord("!")))):
+        broken = bytearray(data)
+        corrupt(broken)
+        with pytest.raises(ValueError, match=r"^CavCommands: malformed CDR \(a string at byte \d+ is not "
+                                             r"NUL-terminated within the message\)$"):
+            codec.decode(bytes(broken))
+
+
+def test_bytes_of_another_encoding_are_named_with_their_encapsulation():
+    expected = r"^StepInfo: not little-endian CDR \(encapsulation b'\\x00\\x00\\x00\\x00'\)$"
+    with pytest.raises(ValueError, match=expected):
+        Codec(StepInfo).decode(b"\x00\x00\x00\x00\x05" + bytes(64))
+    with pytest.raises(ValueError, match=r"^StepInfo: malformed CDR \(.+\)$"):
+        Codec(StepInfo).decode(b"\x00\x01\x00\x00\x05")  # cut short
+
+
+def test_plain_python_values_are_written_as_the_fields_types():
+    # a caller may give lists: each array is written as its field's type (uint8 as one byte, not as an int64)
+    codec = Codec(VehicleStates)
+    values = message_values(VehicleStates(id=["a", "b"], origin=[1, 0], lane=[-1, 2], s=[1.5, -2.0]), codec)
+    plain = {name: (list(value) if hasattr(value, "__len__") and not isinstance(value, (str, tuple)) else value)
+             for name, value in values.items()}
+    assert codec.encode(plain) == codec.encode(values)
+    decoded = codec.decode(codec.encode(plain))
+    assert decoded["origin"].tolist() == [1, 0] and decoded["lane"].tolist() == [-1, 2]
+    assert decoded["s"].tolist() == [1.5, -2.0]
