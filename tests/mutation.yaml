@@ -65,24 +65,24 @@ modules:
   rampgame_wire/cdr.py:
     tests: [test/test_cdr.py]
     equivalent:
-      xǁCodecǁ_get_string__mutmut_24: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_get_string__mutmut_25: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_get_string_block__mutmut_1: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_get_string_block__mutmut_2: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_get_string_block__mutmut_5: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_get_string_block__mutmut_7: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_get_string_block__mutmut_42: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_get_string_block__mutmut_43: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_put_string__mutmut_8: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_string_block__mutmut_1: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_string_block__mutmut_2: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_string_block__mutmut_5: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_string_block__mutmut_10: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_string_block__mutmut_20: a cache only saves work: missed, the codec computes the same bytes or strings again
-      xǁCodecǁ_decode__mutmut_76: a header is every message's first field, at byte 4 of the payload: aligned already
-      xǁCodecǁ_decode__mutmut_78: a header is every message's first field, at byte 4 of the payload: aligned already
-      xǁCodecǁ_decode__mutmut_24: a sequence's data follows its 4-aligned count: (4 - pos) and (4 + pos) agree modulo 1, 2, 4 and 8
-      xǁCodecǁencode__mutmut_24: a sequence's data follows its 4-aligned count: (4 - pos) and (4 + pos) agree modulo 1, 2, 4 and 8
+      xǁCodecǁ_get_string__mutmut_24: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_get_string__mutmut_25: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_get_string_block__mutmut_1: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_get_string_block__mutmut_2: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_get_string_block__mutmut_5: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_get_string_block__mutmut_7: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_get_string_block__mutmut_42: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_get_string_block__mutmut_43: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_put_string__mutmut_8: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_string_block__mutmut_1: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_string_block__mutmut_2: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_string_block__mutmut_5: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_string_block__mutmut_10: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_string_block__mutmut_20: a cache only saves work; missed, the codec computes the same bytes or strings again
+      xǁCodecǁ_decode__mutmut_76: a header is every message's first field, at byte 4 of the payload, aligned already
+      xǁCodecǁ_decode__mutmut_78: a header is every message's first field, at byte 4 of the payload, aligned already
+      xǁCodecǁ_decode__mutmut_24: a sequence's data follows its 4-aligned count, where (4 - pos) and (4 + pos) agree modulo 1, 2, 4 and 8
+      xǁCodecǁencode__mutmut_24: a sequence's data follows its 4-aligned count, where (4 - pos) and (4 + pos) agree modulo 1, 2, 4 and 8
   sumo_bridge/command_checks.py:
     tests: [test/test_command_checks.py]
     equivalent: {}
