@@ -2,10 +2,12 @@
 
 Runs ``rampgame run --mode ros --graph composed`` twice in this one invocation (default: 3400 veh/h, 70 % CAVs,
 seed 4; 600 s and 7200 s of demand, ``bridge.max_time`` raised so the long one clears its network) and, once a
-second, samples the resident memory of every process of the run (psutil) and the bridge's progress report
-(``progress.json``: simulated time against wall time). Prints per run each process's peak resident memory, its
-memory at a tenth of the demand window and at its end, and the wall time per simulated step over the first and
-the last tenth of the demand window: what grows with the run's length, and how fast.
+second, samples the anonymous memory of every process of the run (its heaps: Linux's ``Anonymous`` of
+``/proc/PID/smaps_rollup``; resident memory also counts its libraries' file pages, which the kernel evicts and
+reloads under load) and the bridge's progress report (``progress.json``: simulated time against wall time). Prints
+per run each process's peak anonymous memory, its memory at a tenth of the demand window and at its end, and the
+wall time per simulated step over the first and the last tenth of the demand window: what grows with the run's
+length, and how fast.
 
 Run: ``source scripts/env.sh && python benchmarks/bench_soak.py`` (about 25 minutes on this 2-core machine).
 """
@@ -26,8 +28,17 @@ import yaml
 from sumo_bridge.progress import PROGRESS_FILE
 
 
+def anonymous_mb(pid: int | str = "self") -> float:
+    """A process's anonymous resident memory, MB (Linux)."""
+    for line in Path(f"/proc/{pid}/smaps_rollup").read_text().splitlines():
+        if line.startswith("Anonymous:"):
+            return int(line.split()[1]) / 1024.0
+    raise RuntimeError(f"no Anonymous line in /proc/{pid}/smaps_rollup")
+
+
 def sample_run(duration: float, args: argparse.Namespace, work: Path) -> dict:
-    """One run, sampled once a second: {process: [(sim time, rss MB)]}, [(sim time, wall s)], its wall time."""
+    """One run, sampled once a second: {process: [(sim time, anonymous MB)]}, [(sim time, wall s)], its wall
+    time."""
     config = work / f"scenario_{duration:g}.yaml"
     config.write_text(yaml.safe_dump({"bridge": {"max_time": duration + 3600.0}}))
     out = work / f"run_{duration:g}"
@@ -52,8 +63,8 @@ def sample_run(duration: float, args: argparse.Namespace, work: Path) -> dict:
             for process in processes:
                 name = "rampgame run" if process.pid == run.pid else Path(process.cmdline()[1] if len(
                     process.cmdline()) > 1 else process.name()).name
-                memory.setdefault(name, []).append((sim_time, process.memory_info().rss / 2 ** 20))
-        except psutil.Error:
+                memory.setdefault(name, []).append((sim_time, anonymous_mb(process.pid)))
+        except (psutil.Error, OSError):
             pass
         time.sleep(1.0)
     if run.returncode != 0:

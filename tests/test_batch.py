@@ -7,6 +7,7 @@ import pytest
 
 from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_cav.strategy import GameTheoryStrategy, Geometry, Origin, StrategyConfig
+from rampgame_cav.strategy import batch as batch_module
 from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, PerVehicleBatch, RadarRows
 from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.metrics import MetricsCollector
@@ -62,8 +63,26 @@ def test_radar_blocks_anywhere_in_the_flat_arrays_give_the_same_decisions():
     assert decided[1][0].acceleration == pytest.approx(-1.25)
 
 
+def test_the_codes_of_vehicles_no_longer_tracked_are_dropped_and_the_decisions_stay_the_same(monkeypatch):
+    # a CAV in lane 1 passed by a new leader every 5 steps ("t0", "t1", ...: ranks not in arrival order, "t10" <
+    # "t2"), each returned for 3 steps then coasted and dropped after 25: 400 vehicles seen, a handful tracked
+    monkeypatch.setattr(batch_module, "COMPACT_AT", 16)
+    batch, reference = GameTheoryBatch(CFG, GEOMETRY), PerVehicleBatch(GameTheoryStrategy, CFG, GEOMETRY)
+    cav = _one_cav(1, 0.0, 15.0)
+    largest = 0
+    for step in range(2000):
+        k, age = divmod(step, 5)
+        returns = [(f"t{k}", 1, 30.0 - age, -1.0), (f"t{k + 7}", 1, 60.0, 0.5)] if age < 3 else []
+        radar = _returns(*returns)
+        assert batch.decide(step, cav, radar, {}) == reference.decide(step, cav, radar, {}), step
+        largest = max(largest, len(batch._ids))
+    assert 2 <= len(batch.memory) <= 12  # the tracks within the coast window
+    assert largest <= 32  # COMPACT_AT, or twice the codes kept at the last compaction
+
+
 @pytest.mark.parametrize("penetration", [0.3, 1.0])
-def test_a_congested_run_decides_the_same_batched_and_per_cav(penetration, tmp_path):
+def test_a_congested_run_decides_the_same_batched_and_per_cav(penetration, tmp_path, monkeypatch):
+    monkeypatch.setattr(batch_module, "COMPACT_AT", 32)  # codes renumbered many times in the run
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=60.0, penetration=penetration,
                                         seed=2)
     runs = {}

@@ -54,7 +54,7 @@ def _merge_run(tmp_path, how: str, replay: list[float] | None = None) -> tuple[l
             if speeds and how != "sumo":
                 if len(speeds) == 1:
                     sim.take_control("ramp.0")
-                sim.command("ramp.0", replay[len(speeds)] if len(speeds) < len(replay) else 0.0, None)
+                sim.hold_speeds(["ramp.0"], [replay[len(speeds)] if len(speeds) < len(replay) else 0.0])
                 sim.signal("ramp.0", how == "signal")
             sim.step()
             vehicles = sim.vehicles()

@@ -69,6 +69,17 @@ class RunCounters:
     speed_mismatches: int = 0       # commanded vehicle-steps whose end speed differs from the command
 
 
+@dataclass(frozen=True)
+class Holds:
+    """What one step's commands held, for the check after the step: per vehicle its logical lane at the command,
+    the end speed held, and whether a lane change was asked for."""
+
+    vehicle_ids: list[str]
+    lane: np.ndarray
+    end_speed: np.ndarray
+    lane_change: np.ndarray  # bool
+
+
 @dataclass
 class AppliedCommands:
     """What :meth:`ScenarioRun.advance` did with one step's commands."""
@@ -110,7 +121,7 @@ class ScenarioRun:
         self._lease: dict[str, str] = {}  # CAV -> the host whose command drove it in the last step
         self._braking_hard: set[str] = set()
         self._signalling: set[str] = set()            # controlled CAVs whose merge wish SUMO shows
-        self._held: dict[str, tuple[int, float, bool]] = {}  # vehicle -> (lane, end speed, lane change asked)
+        self._held: Holds | None = None               # what the last step's commands held, checked after it
         self._seen_collisions: set[tuple[str, str]] = set()
         self.collided: tuple[str, ...] = ()  # the vehicles of the collisions first seen in the last step
         self._samples: dict[str, VehicleSample] = {}
@@ -155,15 +166,15 @@ class ScenarioRun:
                 continue
             accepted[command.vehicle_id] = command
             self._lease[command.vehicle_id] = command.host
+        applied = []
         for vehicle_id in self.current.active_cavs:
             command = accepted.get(vehicle_id)
             if command is None:
                 outcome.missing.append(vehicle_id)
                 self._fall_back(vehicle_id)
             else:
-                self._apply(command)
-        if self._driver_input is not None and self.human_vehicle in self._samples:
-            self._drive_human()
+                applied.append(command)
+        self._apply(applied)
         if declared_v2v:  # the map positions of the vehicles that sent or are sent V2V (for the radio range)
             samples = self._samples
             involved = {v for sender, recipient, _ in declared_v2v for v in (sender, recipient) if v in samples}
@@ -172,36 +183,60 @@ class ScenarioRun:
         self._step_sumo()
         return outcome
 
-    def _apply(self, command: Command) -> None:
-        a = command.acceleration
-        if clamped(a, self.scenario.vehicles) != a:
-            self.counters.clamped_commands += 1
-        vehicle_id = command.vehicle_id
-        sample = self._samples[vehicle_id]
-        lane_index = None
-        if command.target_lane is not None:
-            lane_index = self._lane_change_index(sample, command.target_lane)
-            if lane_index is None:
-                self.counters.invalid_lane_changes += 1
-        self._hold(vehicle_id, sample, a, lane_index)
-        if command.signal_lane is not None or vehicle_id in self._signalling:  # else it stays silent: nothing to do
-            self._signal(command, sample, lane_index is None)
-        self.counters.controlled_steps += 1
+    def _apply(self, commands: list[Command]) -> None:
+        """Hold the commanded CAVs (and the human-driven vehicle on its person's input) for the next step, start
+        the lane changes asked for, show the signalled wishes."""
+        vehicle_ids = [c.vehicle_id for c in commands]
+        acceleration = np.array([c.acceleration for c in commands], dtype=np.float64)
+        self.counters.clamped_commands += int(np.count_nonzero(clamped(acceleration, self.scenario.vehicles)
+                                                               != acceleration))
+        lane_changes: dict[int, int] = {}  # position in vehicle_ids -> SUMO lane index
+        for k, command in enumerate(commands):
+            if command.target_lane is not None:
+                lane_index = self._lane_change_index(self._samples[command.vehicle_id], command.target_lane)
+                if lane_index is None:
+                    self.counters.invalid_lane_changes += 1
+                else:
+                    lane_changes[k] = lane_index
+        if self._driver_input is not None and self.human_vehicle in self._samples:
+            lane_index = self._human_lane_change()
+            if lane_index is not None:
+                lane_changes[len(vehicle_ids)] = lane_index
+            vehicle_ids.append(self.human_vehicle)
+            acceleration = np.append(acceleration, self._driver_input.acceleration)
+            self.counters.human_steps += 1
+        if not vehicle_ids:
+            return
+        end_speed = self._hold(vehicle_ids, acceleration, lane_changes)
+        for k, command in enumerate(commands):
+            if command.signal_lane is not None or command.vehicle_id in self._signalling:  # else silent: nothing to do
+                self._signal(command, k not in lane_changes, end_speed[k])
+        self.counters.controlled_steps += len(commands)
         if self.scenario.bridge.gui:
-            self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[Role.FREE]))
+            for command in commands:
+                self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[Role.FREE]))
 
-    def _hold(self, vehicle_id: str, sample: VehicleSample, acceleration: float, lane_index: int | None) -> None:
-        """Take the vehicle from SUMO's driver if needed, hold ``acceleration`` (clamped) for one step within
-        the vehicle's speed range (speed mode 0 does not cap it), start the lane change to ``lane_index``."""
-        if vehicle_id not in self._controlled:
-            self.sim.take_control(vehicle_id)
-            self._controlled.add(vehicle_id)
-        end_speed = held_speed(sample.speed, acceleration, self.scenario.vehicles, self.scenario.bridge.step_length)
-        self.sim.command(vehicle_id, end_speed, lane_index)
-        self._held[vehicle_id] = (self.frame.lane_tables[sample.edge][sample.lane_index], end_speed,
-                                  lane_index is not None)
+    def _hold(self, vehicle_ids: list[str], acceleration: np.ndarray, lane_changes: dict[int, int]) -> list[float]:
+        """Take the vehicles from SUMO's driver if needed, hold each one's acceleration (clamped) for one step
+        within the vehicle's speed range (speed mode 0 does not cap it), start the lane changes; the end speeds."""
+        for vehicle_id in vehicle_ids:
+            if vehicle_id not in self._controlled:
+                self.sim.take_control(vehicle_id)
+                self._controlled.add(vehicle_id)
+        data, index = self.current, self._index
+        rows = np.array([index[v] for v in vehicle_ids], dtype=np.int64)
+        end_speed = held_speed(data.speed[rows], acceleration, self.scenario.vehicles,
+                               self.scenario.bridge.step_length)
+        speeds = end_speed.tolist()
+        self.sim.hold_speeds(vehicle_ids, speeds)
+        for k, lane_index in lane_changes.items():
+            self.sim.change_lane(vehicle_ids[k], lane_index)
+        asked = np.zeros(len(vehicle_ids), dtype=bool)
+        asked[list(lane_changes)] = True
+        self._held = Holds(vehicle_ids, data.lane[rows], end_speed, asked)
+        return speeds
 
-    def _signal(self, command: Command, sample: VehicleSample, may_signal: bool) -> None:
+    def _signal(self, command: Command, may_signal: bool, end_speed: float) -> None:
         """Show the CAV's signalled wish to SUMO's drivers while SUMO cannot act on it itself.
 
         SUMO's LC2013 informs the target lane's follower (which then slows down, follows the CAV or moves
@@ -212,7 +247,7 @@ class ScenarioRun:
         vehicle_id = command.vehicle_id
         on = False
         if may_signal and command.signal_lane is not None and self.scenario.bridge.humans_yield_to_cavs:
-            on = self._follower_cannot_stop(vehicle_id, command.signal_lane)
+            on = self._follower_cannot_stop(vehicle_id, command.signal_lane, end_speed)
         if on != (vehicle_id in self._signalling):
             self.sim.signal(vehicle_id, on)
             if on:
@@ -221,9 +256,10 @@ class ScenarioRun:
                 self._signalling.discard(vehicle_id)
         self.counters.signalled_steps += on
 
-    def _follower_cannot_stop(self, vehicle_id: str, lane: int) -> bool:
+    def _follower_cannot_stop(self, vehicle_id: str, lane: int, end_speed: float) -> bool:
         """Whether the nearest vehicle behind the CAV's front in logical ``lane`` could not stop behind the
-        CAV even at its full deceleration, after the next step whatever it does in that step.
+        CAV (held at ``end_speed``) even at its full deceleration, after the next step whatever it does in that
+        step.
 
         SUMO's gap test for the CAV's change then fails for sure: it asks the follower for at least
         ``minGap + (v_f^2 - v^2) / (2 decel)`` behind the CAV, and exactly that of a follower braking in
@@ -241,22 +277,20 @@ class ScenarioRun:
         if data.s[i] - data.length[i] < 0.0 or data.s[f] < 0.0:
             return False  # either one (partly) upstream of the merging zone: SUMO may not pair them
         dt = self.scenario.bridge.step_length
-        end_speed = self._held[vehicle_id][1]
         follower_speed = max(0.0, data.speed[f] - vehicles.emergency_decel * dt)
         gap = data.s[i] - data.length[i] - data.s[f] - vehicles.min_gap
         gap += max(0.0, (0.5 * (data.speed[i] + end_speed) - follower_speed) * dt)
         needed = (follower_speed ** 2 - end_speed ** 2) / (2.0 * vehicles.decel) - 0.5
         return bool(gap < max(0.0, needed))
 
-    def _drive_human(self) -> None:
+    def _human_lane_change(self) -> int | None:
+        """The SUMO lane index the person's input asks the human-driven vehicle into, once; None to keep its lane."""
+        if not self._driver_input.lane_change:
+            return None
         sample = self._samples[self.human_vehicle]
-        lane_index = None
-        if self._driver_input.lane_change:
-            current = self.frame.logical_lane(sample.edge, sample.lane_index)
-            lane_index = self._lane_change_index(sample, current + self._driver_input.lane_change)
-            self._driver_input = dataclasses.replace(self._driver_input, lane_change=0)  # once
-        self._hold(self.human_vehicle, sample, self._driver_input.acceleration, lane_index)
-        self.counters.human_steps += 1
+        target = self.frame.logical_lane(sample.edge, sample.lane_index) + self._driver_input.lane_change
+        self._driver_input = dataclasses.replace(self._driver_input, lane_change=0)  # once
+        return self._lane_change_index(sample, target)
 
     def _lane_change_index(self, sample: VehicleSample, target_lane: int) -> int | None:
         """SUMO lane index for a change into ``target_lane``: an existing lane next to the current one."""
@@ -296,7 +330,6 @@ class ScenarioRun:
         for vehicle_id in counts.arrived:
             self._lease.pop(vehicle_id, None)
         self._samples = self.sim.vehicles()
-        self._check_held()
         step = self.current.step + 1
         cavs_present = {vid for vid in self._samples if vid in self._cav_ids}
         entered = tuple(v for v in counts.departed if v in self._cav_ids)
@@ -307,22 +340,25 @@ class ScenarioRun:
         self.current = self._step_data(step, counts.time, entered, left, cavs_present,
                                        tuple(self.channel.due(step, cavs_present)))
         self._index = self.current.index
+        self._check_held()
         self._count_emergency_brakes()
         self._update_finished(counts.time, counts.min_expected)
 
     def _check_held(self) -> None:
-        """Count held vehicles that SUMO moved otherwise than commanded (lane or end speed)."""
-        for vehicle_id, (lane, end_speed, lane_change) in self._held.items():
-            sample = self._samples.get(vehicle_id)
-            if sample is None:
-                continue
-            if not lane_change and self.frame.lane_tables[sample.edge][sample.lane_index] != lane:
-                self.counters.uncommanded_lane_changes += 1
-                LOG.warning("SUMO changed the lane of commanded vehicle %s (signalling: %s)", vehicle_id,
-                            vehicle_id in self._signalling)
-            if sample.speed != end_speed:
-                self.counters.speed_mismatches += 1
-        self._held.clear()
+        """Count held vehicles still in the network that SUMO moved otherwise than commanded (lane or end speed)."""
+        held, self._held = self._held, None
+        if held is None:
+            return
+        index, data = self._index, self.current
+        there = [k for k, vehicle_id in enumerate(held.vehicle_ids) if vehicle_id in index]
+        rows = np.array([index[held.vehicle_ids[k]] for k in there], dtype=np.int64)
+        moved = (data.lane[rows] != held.lane[there]) & ~held.lane_change[there]
+        for k in np.flatnonzero(moved).tolist():
+            vehicle_id = held.vehicle_ids[there[k]]
+            self.counters.uncommanded_lane_changes += 1
+            LOG.warning("SUMO changed the lane of commanded vehicle %s (signalling: %s)", vehicle_id,
+                        vehicle_id in self._signalling)
+        self.counters.speed_mismatches += int(np.count_nonzero(data.speed[rows] != held.end_speed[there]))
 
     def _count_emergency_brakes(self) -> None:
         data = self.current

@@ -18,6 +18,7 @@ owner switches the signal on only while that test cannot pass (see ``ScenarioRun
 from __future__ import annotations
 
 import importlib.metadata
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -184,17 +185,21 @@ class SumoSimulation:
         self._api.vehicle.setLaneChangeMode(vehicle_id, SIGNALLING_LANE_CHANGE_MODE if on
                                             else CONTROLLED_LANE_CHANGE_MODE)
 
-    def command(self, vehicle_id: str, end_speed: float, lane_index: int | None) -> None:
-        """Reach ``end_speed`` at the end of the next step (speed mode 0: exactly), change lanes if asked.
+    def hold_speeds(self, vehicle_ids: Sequence[str], end_speeds: Sequence[float]) -> None:
+        """Reach each vehicle's end speed at the end of the next step (speed mode 0: exactly).
 
         SUMO holds a ``setSpeed`` value until it is changed (its speed time line runs to the end of time), so the
-        call is made only when the speed differs from the one held: a CAV cruising at its desired speed costs no
+        call is made only for a speed that differs from the one held: a CAV cruising at its desired speed costs no
         call at all."""
-        if self._held_speed.get(vehicle_id) != end_speed:
-            self._api.vehicle.setSpeed(vehicle_id, end_speed)
-            self._held_speed[vehicle_id] = end_speed
-        if lane_index is not None:
-            self._api.vehicle.changeLane(vehicle_id, lane_index, self.options.step_length)
+        held, set_speed = self._held_speed, self._api.vehicle.setSpeed
+        for vehicle_id, end_speed in zip(vehicle_ids, end_speeds):
+            if held.get(vehicle_id) != end_speed:
+                set_speed(vehicle_id, end_speed)
+                held[vehicle_id] = end_speed
+
+    def change_lane(self, vehicle_id: str, lane_index: int) -> None:
+        """Start a change to SUMO lane ``lane_index`` of the vehicle's edge in the next step."""
+        self._api.vehicle.changeLane(vehicle_id, lane_index, self.options.step_length)
 
     def set_color(self, vehicle_id: str, rgba: tuple[int, int, int, int]) -> None:
         """Colour a vehicle (seen in sumo-gui)."""

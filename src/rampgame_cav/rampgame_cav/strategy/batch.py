@@ -41,6 +41,10 @@ if TYPE_CHECKING:
 NO_MESSAGES: tuple[V2VMessage, ...] = ()
 KEY_BASE = 1 << 31  # (CAV code, track code) -> one int64 key
 MEMORY_COLUMNS = OWNER, TRACK, STEP, LANE, DISTANCE, RANGE_RATE, LENGTH = range(7)
+# codes handed out before the ones the track memory no longer holds are dropped (then: twice those kept): the
+# codes, and the per-step arrays indexed by them, stay of the size of the traffic around the CAVs, not of every
+# vehicle a run ever saw
+COMPACT_AT = 1024
 
 
 @dataclass(slots=True)
@@ -120,6 +124,7 @@ class GameTheoryBatch:
         self._codes: dict[str, int] = {}  # vehicle id -> integer code, for array keys
         self._ids: list[str] = []         # code -> vehicle id
         self._rank = np.zeros(0, dtype=np.int64)  # code -> position of its id in sorted id order
+        self._compact_at = COMPACT_AT
         # the track memory of every CAV: one row per (CAV, track) as last returned (columns: MEMORY_COLUMNS)
         self.memory = np.zeros((0, len(MEMORY_COLUMNS)))
 
@@ -136,6 +141,8 @@ class GameTheoryBatch:
         n = len(cavs.vehicle_id)
         if n == 0:
             return []
+        if len(self._ids) >= self._compact_at:
+            self._compact()
         owners = self._encode(cavs.vehicle_id)
         counts = np.asarray(radar.count, dtype=np.int64)
         rows = _block_rows(np.asarray(radar.first, dtype=np.int64), counts, len(radar.track_id))
@@ -218,9 +225,24 @@ class GameTheoryBatch:
                 if vehicle_id not in codes:
                     codes[vehicle_id] = len(self._ids)
                     self._ids.append(vehicle_id)
-            self._rank = np.empty(len(self._ids), dtype=np.int64)
-            self._rank[np.argsort(np.array(self._ids))] = np.arange(len(self._ids))
+            self._rank_ids()
             return np.fromiter(map(codes.__getitem__, vehicle_ids), dtype=np.int64, count=len(vehicle_ids))
+
+    def _rank_ids(self) -> None:
+        self._rank = np.empty(len(self._ids), dtype=np.int64)
+        self._rank[np.argsort(np.array(self._ids))] = np.arange(len(self._ids))
+
+    def _compact(self) -> None:
+        """Renumber the codes of the vehicles the track memory holds (owners and tracks) and drop the others; the
+        order of the kept ids (their ranks) is unchanged, so are the decisions."""
+        memory = self.memory
+        kept = np.unique(memory[:, [OWNER, TRACK]].astype(np.int64))
+        for column in (OWNER, TRACK):
+            memory[:, column] = np.searchsorted(kept, memory[:, column].astype(np.int64))
+        self._ids = [self._ids[code] for code in kept.tolist()]
+        self._codes = {vehicle_id: code for code, vehicle_id in enumerate(self._ids)}
+        self._rank_ids()
+        self._compact_at = max(COMPACT_AT, 2 * len(self._ids))
 
     def _coast_and_keep(self, step: int, deciding: np.ndarray, returned: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
         """Memory rows to coast this step (tracks of the deciding CAVs not returned now, seen within the coast
