@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+from array import array
 import xml.etree.ElementTree as ET
 from collections.abc import Sequence
 from dataclasses import dataclass, field
@@ -77,10 +78,12 @@ class MetricsCollector:
         self._per_second = max(1, round(1.0 / step_length))
         self._totals = {name: _ClassTotals() for name in CLASSES.values()}
         self.origin: dict[str, int] = {}
-        self._traces: dict[str, list[float]] = {}           # mean speed of each finished second
+        # per vehicle, one entry per second (the run's outputs, kept as C doubles: 32 bytes a vehicle-second, where
+        # Python floats in tuples cost about 190)
+        self._traces: dict[str, array] = {}                 # mean speed of each finished second
         self._second_sum: dict[str, float] = {}             # the current second's speeds so far
         self._second_steps: dict[str, int] = {}
-        self.positions: dict[str, list[tuple[float, float, int]]] = {}  # (t, s, lane) at its first step of each second
+        self._positions: dict[str, array] = {}              # t, s, lane at its first step of each second, flat
         self.stops: dict[str, int] = {}
         self._stopped: set[str] = set()
         self._last_lane: dict[str, int] = {}
@@ -108,7 +111,7 @@ class MetricsCollector:
                 second_steps[vid] += 1
             else:
                 second_sum[vid], second_steps[vid] = v, 1
-                self.positions.setdefault(vid, []).append((step * dt, float(s[i]), int(lane[i])))
+                self._positions.setdefault(vid, array("d")).extend((step * dt, float(s[i]), int(lane[i])))
             if v < STOP_SPEED:
                 if vid not in self._stopped:
                     self._stopped.add(vid)
@@ -136,8 +139,14 @@ class MetricsCollector:
     def _finish_second(self) -> None:
         """Close the second that just ended: each vehicle seen in it gets its mean speed over it."""
         for vid, total in self._second_sum.items():
-            self._traces.setdefault(vid, []).append(total / self._second_steps[vid])
+            self._traces.setdefault(vid, array("d")).append(total / self._second_steps[vid])
         self._second_sum, self._second_steps = {}, {}
+
+    @property
+    def positions(self) -> dict[str, list[tuple[float, float, int]]]:
+        """Each vehicle's (t, s, lane) at its first step of each second it was seen in."""
+        return {vid: [(flat[k], flat[k + 1], int(flat[k + 2])) for k in range(0, len(flat), 3)]
+                for vid, flat in self._positions.items()}
 
     @property
     def traces(self) -> dict[str, list[float]]:
@@ -170,10 +179,9 @@ class MetricsCollector:
     def write_trajectories(self, path: Path) -> None:
         """The 1 Hz trajectories of every vehicle, a row per second it was seen in: time, s and lane at its first
         step of that second, and its mean speed over the second (the trace its MOVESTAR fuel is computed from)."""
-        ids = sorted(self.positions)
-        traces = self.traces
-        rows = [(k, t, s_, ln, v) for k, vid in enumerate(ids)
-                for (t, s_, ln), v in zip(self.positions[vid], traces[vid])]
+        positions, traces = self.positions, self.traces
+        ids = sorted(positions)
+        rows = [(k, t, s_, ln, v) for k, vid in enumerate(ids) for (t, s_, ln), v in zip(positions[vid], traces[vid])]
         data = np.array(rows, dtype=float).reshape(-1, 5)
         np.savez_compressed(path, ids=np.array(ids), origin=np.array([self.origin[v] for v in ids]),
                             vehicle=data[:, 0].astype(np.int32), time=data[:, 1], s=data[:, 2],
