@@ -1,14 +1,11 @@
 """The bridge's checks of one CAV's command, without SUMO: whether it may be applied at this step, and the speed
 it is applied as (clamped to the vehicle's acceleration range, held within its speed range for one step).
 :class:`~sumo_bridge.scenario_run.ScenarioRun` applies what these say; the checks are pure so that each rejection
-and each bound is tested on its own (``test/test_command_checks.py``). The bounds take a number or an array (a step's
-commands at once) and give what Python's ``min``/``max`` would, element by element, signed zeros included."""
+and each bound is tested on its own (``test/test_command_checks.py``)."""
 
 from __future__ import annotations
 
 import math
-
-import numpy as np
 
 from rampgame_wire.records import Command
 
@@ -31,13 +28,12 @@ def rejection(command: Command, step: int, is_cav: bool, in_network: bool, holde
     return None
 
 
-def clamped(acceleration: np.ndarray | float, vehicles: VehicleParameters) -> np.ndarray | float:
+def clamped(acceleration: float, vehicles: VehicleParameters) -> float:
     """The acceleration within the vehicle's range, -decel .. accel."""
-    return np.minimum(vehicles.accel, np.maximum(-vehicles.decel, acceleration))
+    return min(vehicles.accel, max(-vehicles.decel, acceleration))
 
 
-def held_speed(speed: np.ndarray | float, acceleration: np.ndarray | float, vehicles: VehicleParameters,
-               step_length: float) -> np.ndarray | float:
+def held_speed(speed: float, acceleration: float, vehicles: VehicleParameters, step_length: float) -> float:
     """The speed to hold at the end of the next step: the clamped acceleration for one step from ``speed``, within
     0 .. max_speed (SUMO's speed mode 0 caps neither)."""
-    return np.minimum(vehicles.max_speed, np.maximum(0.0, speed + clamped(acceleration, vehicles) * step_length))
+    return min(vehicles.max_speed, max(0.0, speed + clamped(acceleration, vehicles) * step_length))

@@ -69,17 +69,6 @@ class RunCounters:
     speed_mismatches: int = 0       # commanded vehicle-steps whose end speed differs from the command
 
 
-@dataclass(frozen=True)
-class Holds:
-    """What one step's commands held, for the check after the step: per vehicle its logical lane at the command,
-    the end speed held, and whether a lane change was asked for."""
-
-    vehicle_ids: list[str]
-    lane: np.ndarray
-    end_speed: np.ndarray
-    lane_change: np.ndarray  # bool
-
-
 @dataclass
 class AppliedCommands:
     """What :meth:`ScenarioRun.advance` did with one step's commands."""
@@ -121,7 +110,7 @@ class ScenarioRun:
         self._lease: dict[str, str] = {}  # CAV -> the host whose command drove it in the last step
         self._braking_hard: set[str] = set()
         self._signalling: set[str] = set()            # controlled CAVs whose merge wish SUMO shows
-        self._held: Holds | None = None               # what the last step's commands held, checked after it
+        self._held: dict[str, tuple[int, float, bool]] = {}  # vehicle -> (lane, end speed, lane change asked)
         self._seen_collisions: set[tuple[str, str]] = set()
         self.collided: tuple[str, ...] = ()  # the vehicles of the collisions first seen in the last step
         self._samples: dict[str, VehicleSample] = {}
@@ -185,56 +174,58 @@ class ScenarioRun:
 
     def _apply(self, commands: list[Command]) -> None:
         """Hold the commanded CAVs (and the human-driven vehicle on its person's input) for the next step, start
-        the lane changes asked for, show the signalled wishes."""
-        vehicle_ids = [c.vehicle_id for c in commands]
-        acceleration = np.array([c.acceleration for c in commands], dtype=np.float64)
-        self.counters.clamped_commands += int(np.count_nonzero(clamped(acceleration, self.scenario.vehicles)
-                                                               != acceleration))
+        the lane changes asked for, show the signalled wishes. Plain Python over the step's few commands: numpy's
+        fixed cost per call is more than this loop's at up to a few dozen CAVs (``bench_direct.py``)."""
+        vehicles, samples = self.scenario.vehicles, self._samples
+        vehicle_ids, accelerations = [], []
         lane_changes: dict[int, int] = {}  # position in vehicle_ids -> SUMO lane index
         for k, command in enumerate(commands):
+            a = command.acceleration
+            if clamped(a, vehicles) != a:
+                self.counters.clamped_commands += 1
+            vehicle_ids.append(command.vehicle_id)
+            accelerations.append(a)
             if command.target_lane is not None:
-                lane_index = self._lane_change_index(self._samples[command.vehicle_id], command.target_lane)
+                lane_index = self._lane_change_index(samples[command.vehicle_id], command.target_lane)
                 if lane_index is None:
                     self.counters.invalid_lane_changes += 1
                 else:
                     lane_changes[k] = lane_index
-        if self._driver_input is not None and self.human_vehicle in self._samples:
+        if self._driver_input is not None and self.human_vehicle in samples:
             lane_index = self._human_lane_change()
             if lane_index is not None:
                 lane_changes[len(vehicle_ids)] = lane_index
             vehicle_ids.append(self.human_vehicle)
-            acceleration = np.append(acceleration, self._driver_input.acceleration)
+            accelerations.append(self._driver_input.acceleration)
             self.counters.human_steps += 1
-        if not vehicle_ids:
-            return
-        end_speed = self._hold(vehicle_ids, acceleration, lane_changes)
+        end_speeds = self._hold(vehicle_ids, accelerations, lane_changes)
         for k, command in enumerate(commands):
             if command.signal_lane is not None or command.vehicle_id in self._signalling:  # else silent: nothing to do
-                self._signal(command, k not in lane_changes, end_speed[k])
+                self._signal(command, k not in lane_changes, end_speeds[k])
         self.counters.controlled_steps += len(commands)
         if self.scenario.bridge.gui:
             for command in commands:
                 self.sim.set_color(command.vehicle_id, ROLE_COLORS.get(command.role, ROLE_COLORS[Role.FREE]))
 
-    def _hold(self, vehicle_ids: list[str], acceleration: np.ndarray, lane_changes: dict[int, int]) -> list[float]:
+    def _hold(self, vehicle_ids: list[str], accelerations: list[float], lane_changes: dict[int, int]) -> list[float]:
         """Take the vehicles from SUMO's driver if needed, hold each one's acceleration (clamped) for one step
         within the vehicle's speed range (speed mode 0 does not cap it), start the lane changes; the end speeds."""
-        for vehicle_id in vehicle_ids:
+        vehicles, dt, samples, lanes = self.scenario.vehicles, self.scenario.bridge.step_length, self._samples, \
+            self.frame.lane_tables
+        end_speeds, held = [], {}
+        for k, (vehicle_id, a) in enumerate(zip(vehicle_ids, accelerations)):
             if vehicle_id not in self._controlled:
                 self.sim.take_control(vehicle_id)
                 self._controlled.add(vehicle_id)
-        data, index = self.current, self._index
-        rows = np.array([index[v] for v in vehicle_ids], dtype=np.int64)
-        end_speed = held_speed(data.speed[rows], acceleration, self.scenario.vehicles,
-                               self.scenario.bridge.step_length)
-        speeds = end_speed.tolist()
-        self.sim.hold_speeds(vehicle_ids, speeds)
+            sample = samples[vehicle_id]
+            end_speed = held_speed(sample.speed, a, vehicles, dt)
+            end_speeds.append(end_speed)
+            held[vehicle_id] = (lanes[sample.edge][sample.lane_index], end_speed, k in lane_changes)
+        self.sim.hold_speeds(vehicle_ids, end_speeds)
         for k, lane_index in lane_changes.items():
             self.sim.change_lane(vehicle_ids[k], lane_index)
-        asked = np.zeros(len(vehicle_ids), dtype=bool)
-        asked[list(lane_changes)] = True
-        self._held = Holds(vehicle_ids, data.lane[rows], end_speed, asked)
-        return speeds
+        self._held = held
+        return end_speeds
 
     def _signal(self, command: Command, may_signal: bool, end_speed: float) -> None:
         """Show the CAV's signalled wish to SUMO's drivers while SUMO cannot act on it itself.
@@ -330,6 +321,7 @@ class ScenarioRun:
         for vehicle_id in counts.arrived:
             self._lease.pop(vehicle_id, None)
         self._samples = self.sim.vehicles()
+        self._check_held()
         step = self.current.step + 1
         cavs_present = {vid for vid in self._samples if vid in self._cav_ids}
         entered = tuple(v for v in counts.departed if v in self._cav_ids)
@@ -340,25 +332,23 @@ class ScenarioRun:
         self.current = self._step_data(step, counts.time, entered, left, cavs_present,
                                        tuple(self.channel.due(step, cavs_present)))
         self._index = self.current.index
-        self._check_held()
         self._count_emergency_brakes()
         self._update_finished(counts.time, counts.min_expected)
 
     def _check_held(self) -> None:
-        """Count held vehicles still in the network that SUMO moved otherwise than commanded (lane or end speed)."""
-        held, self._held = self._held, None
-        if held is None:
-            return
-        index, data = self._index, self.current
-        there = [k for k, vehicle_id in enumerate(held.vehicle_ids) if vehicle_id in index]
-        rows = np.array([index[held.vehicle_ids[k]] for k in there], dtype=np.int64)
-        moved = (data.lane[rows] != held.lane[there]) & ~held.lane_change[there]
-        for k in np.flatnonzero(moved).tolist():
-            vehicle_id = held.vehicle_ids[there[k]]
-            self.counters.uncommanded_lane_changes += 1
-            LOG.warning("SUMO changed the lane of commanded vehicle %s (signalling: %s)", vehicle_id,
-                        vehicle_id in self._signalling)
-        self.counters.speed_mismatches += int(np.count_nonzero(data.speed[rows] != held.end_speed[there]))
+        """Count held vehicles that SUMO moved otherwise than commanded (lane or end speed)."""
+        lanes = self.frame.lane_tables
+        for vehicle_id, (lane, end_speed, lane_change) in self._held.items():
+            sample = self._samples.get(vehicle_id)
+            if sample is None:
+                continue
+            if not lane_change and lanes[sample.edge][sample.lane_index] != lane:
+                self.counters.uncommanded_lane_changes += 1
+                LOG.warning("SUMO changed the lane of commanded vehicle %s (signalling: %s)", vehicle_id,
+                            vehicle_id in self._signalling)
+            if sample.speed != end_speed:
+                self.counters.speed_mismatches += 1
+        self._held = {}
 
     def _count_emergency_brakes(self) -> None:
         data = self.current
