@@ -63,6 +63,26 @@ def test_a_seeded_episode_run_twice_is_identical_and_another_seed_differs(tmp_pa
     assert all(space.contains(np.array(v)) for step in first[0] for v in step.values())
 
 
+def test_reset_without_a_seed_draws_new_traffic_from_a_reproducible_stream():
+    short = dataclasses.replace(SHORT, duration=10.0)
+    runs = []
+    for first in (None, short.seed):  # a new environment's first reset() is reset(seed=config.seed)
+        env = MergingEnv(short)
+        try:
+            episodes = []
+            for k in range(3):
+                observations, _ = env.reset(seed=first if k == 0 else None)
+                episodes.append((env.episode_seed, sorted(env.possible_agents),
+                                 {a: v.tolist() for a, v in observations.items()}))
+        finally:
+            env.close()
+        runs.append(episodes)
+    assert runs[0] == runs[1]
+    seeds = [seed for seed, _, _ in runs[0]]
+    assert seeds[0] == short.seed and len(set(seeds)) == 3
+    assert len({str(traffic) for _, traffic, _ in runs[0]}) == 3  # each episode its own demand
+
+
 def test_agents_join_when_their_cav_enters_and_end_when_it_leaves(tmp_path):
     network = PolicyNetwork.load(random_policy(tmp_path / "p.npz", seed=3))
     env = MergingEnv(SHORT)

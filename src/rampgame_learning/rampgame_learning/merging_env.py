@@ -8,7 +8,9 @@ channel and the bridge's checks are direct mode's. An agent observes the vector 
 through :class:`~rampgame_cav.strategy.policy.PolicyStrategy`'s safety filter, the code ``--strategy
 policy:FILE`` runs, so a policy trained here drives the same way in a sweep and in the ROS graph. Steps in which
 no CAV is active are simulated without returning. Rewards: :mod:`rampgame_learning.reward`. A seed gives the
-same episode bit for bit.
+same episode bit for bit; ``reset()`` without one draws new traffic, as Gymnasium's environments do: the next
+seed of a stream started by the last ``reset(seed=...)`` (or by the configuration's seed), so a seeded sequence of
+episodes is reproducible and a library's auto-reset does not train on one traffic draw.
 """
 
 from __future__ import annotations
@@ -46,7 +48,7 @@ class EnvConfig:
 
     demand: float = 3400.0             # veh/h
     penetration: float = 0.7           # CAV share
-    seed: int = 1                      # the default seed of reset()
+    seed: int = 1                      # the first episode's seed when reset() is given none
     duration: float = 120.0            # s of demand
     end_time: float = 0.0              # s; 0: until the network is empty
     scenario: ScenarioConfig = field(default_factory=ScenarioConfig)
@@ -73,6 +75,8 @@ class MergingEnv(ParallelEnv):
         self._fuel = FuelModel.load()
         self._core = None
         self._work_dir: Path | None = None
+        self._seeds: np.random.Generator | None = None  # the episode seeds of reset() without a seed
+        self.episode_seed: int | None = None            # the running episode's scenario seed
         self._set_possible_agents(self.config.seed)
         self.agents: list[str] = []
         strategy = self.config.strategy
@@ -91,11 +95,13 @@ class MergingEnv(ParallelEnv):
         return self._action_space
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
-        """Start an episode (``seed``: the scenario's, default the configuration's): the first step with a CAV."""
+        """Start an episode at its first step with a CAV: the scenario with ``seed``; without one, the next seed
+        drawn from the stream the last ``reset(seed=...)`` started (before any: the configuration's seed, then
+        draws from it)."""
         from sumo_bridge.scenario_run import ScenarioRun  # SUMO only once an episode starts
 
         self.close()
-        seed = self.config.seed if seed is None else int(seed)
+        seed = self._next_seed(seed)
         self._set_possible_agents(seed)
         self._work_dir = Path(tempfile.mkdtemp(prefix="rampgame_env_"))
         self._core = ScenarioRun(self.config.scenario_for(seed), self._work_dir / "sumo")
@@ -153,6 +159,17 @@ class MergingEnv(ParallelEnv):
         return self._core.counters
 
     # -- internals ----------------------------------------------------------------------
+    def _next_seed(self, seed: int | None) -> int:
+        if seed is not None:
+            self._seeds = np.random.default_rng(int(seed))
+            self.episode_seed = int(seed)
+        elif self._seeds is None:
+            self._seeds = np.random.default_rng(self.config.seed)
+            self.episode_seed = self.config.seed
+        else:
+            self.episode_seed = int(self._seeds.integers(1, 2 ** 31 - 1))
+        return self.episode_seed
+
     def _set_possible_agents(self, seed: int) -> None:
         scenario = self.config.scenario_for(seed)
         self.possible_agents = [d.vehicle_id for d in departures(scenario.demand, scenario.network.geometry
