@@ -1,6 +1,6 @@
 """Soak: the composed graph over a long demand window against a short one, memory and step time at both ends.
 
-Runs ``rampgame run --mode ros --graph composed`` twice in this one invocation (default: 3400 veh/h, 70 % CAVs,
+Runs ``rampgame run --mode ros --graph composed`` (or ``--graph processes``: each node's process apart) twice in this one invocation (default: 3400 veh/h, 70 % CAVs,
 seed 4; 600 s and 7200 s of demand, ``bridge.max_time`` raised so the long one clears its network) and, once a
 second, samples the anonymous memory of every process of the run (its heaps: Linux's ``Anonymous`` of
 ``/proc/PID/smaps_rollup``; resident memory also counts its libraries' file pages, which the kernel evicts and
@@ -42,7 +42,7 @@ def sample_run(duration: float, args: argparse.Namespace, work: Path) -> dict:
     config = work / f"scenario_{duration:g}.yaml"
     config.write_text(yaml.safe_dump({"bridge": {"max_time": duration + 3600.0}}))
     out = work / f"run_{duration:g}"
-    command = [sys.executable, "-m", "rampgame_bringup.cli", "run", "--mode", "ros", "--graph", "composed",
+    command = [sys.executable, "-m", "rampgame_bringup.cli", "run", "--mode", "ros", "--graph", args.graph,
                "--demand", f"{args.demand:g}", "--penetration", f"{args.penetration:g}", "--seed", str(args.seed),
                "--duration", f"{duration:g}", "--config", str(config), "--out", str(out)]
     start = time.monotonic()
@@ -90,6 +90,8 @@ def main() -> None:
     parser.add_argument("--penetration", type=float, default=0.7, help="CAV share, 0..1 (default 0.7)")
     parser.add_argument("--seed", type=int, default=4, help="seed (default 4)")
     parser.add_argument("--durations", default="600,7200", help="demand windows, s (default 600,7200)")
+    parser.add_argument("--graph", choices=("composed", "processes"), default="composed",
+                        help="the graph's nodes in one process (default) or one process each")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory() as work:
         for duration in (float(d) for d in args.durations.split(",")):

@@ -30,6 +30,9 @@ _STAMP = struct.Struct("<iI")
 _STRUCT = {"double": "d", "float": "f", "uint64": "Q", "int64": "q", "uint32": "I", "int32": "i", "uint16": "H",
            "int16": "h", "uint8": "B", "int8": "b", "boolean": "?", "octet": "B"}  # the same types for struct
 _PADDING = [bytes(n) for n in range(8)]  # the zeros that align the next field
+# strings a codec caches each way, cleared when full: more than the vehicle ids of a network at once, so the ids
+# that recur every step stay cached and those of the vehicles a long run has seen leave do not pile up
+CACHED_STRINGS = 4096
 _HEADER = "std_msgs/Header"
 
 
@@ -106,6 +109,9 @@ class Codec:
         """A string's CDR (length with the NUL, bytes, NUL) padded to a multiple of 4 bytes, cached."""
         raw = text.encode()
         cdr = _U32.pack(len(raw) + 1) + raw + b"\x00"
+        if len(self._fragments) >= CACHED_STRINGS:
+            self._fragments.clear()
+            self._trailing.clear()
         self._trailing[text] = -len(cdr) % 4
         self._fragments[text] = cdr + bytes(self._trailing[text])
         return self._fragments[text]
@@ -170,6 +176,8 @@ class Codec:
             raw = data[end + 4:stop]
             text = known.get(raw)
             if text is None:
+                if len(known) >= CACHED_STRINGS:
+                    known.clear()
                 text = known[raw] = raw.decode()
             texts.append(text)
             end = stop + 1

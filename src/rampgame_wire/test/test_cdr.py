@@ -10,6 +10,7 @@ from rampgame_msgs.msg import (CavCommands, GameInvitations, GameResponses, Rada
 from rclpy.serialization import deserialize_message, serialize_message
 
 from cdr_helpers import message_values, same_except_padding
+from rampgame_wire import cdr
 from rampgame_wire.cdr import Codec
 
 TYPES = (VehicleStates, RadarDetections, StepInfo, CavCommands, GameInvitations, GameResponses, RunStatus)
@@ -100,6 +101,20 @@ def test_a_string_sequence_read_again_at_another_offset_or_changed_is_read_right
         assert same_except_padding(ours, serialize_message(message), codec)
         assert list(codec.decode(ours)["id"]) == ids
         assert list(codec.decode(serialize_message(message))["id"]) == ids
+
+
+def test_the_string_caches_stay_bounded_over_a_long_run_and_the_bytes_stay_right(monkeypatch):
+    """A long run's vehicle ids come and go: the caches are cleared when full, every message still right."""
+    monkeypatch.setattr(cdr, "CACHED_STRINGS", 8)
+    codec = Codec(VehicleStates)
+    for k in range(60):  # five vehicles in the network at each step, one new id a step: 64 ids in all
+        ids = [f"main.{j}" for j in range(k, k + 5)]
+        message = VehicleStates(id=ids, s=[float(j) for j in range(5)])
+        message.header.frame_id = f"frame.{k % 3}"
+        ours = codec.encode(message_values(message, codec))
+        assert same_except_padding(ours, serialize_message(message), codec)
+        assert list(codec.decode(serialize_message(message))["id"]) == ids
+        assert max(len(codec._fragments), len(codec._trailing), len(codec._texts)) <= 8
 
 
 def _with_string(codec: Codec, marker: str) -> tuple[bytearray, int]:
