@@ -1,13 +1,13 @@
 """Soak: the composed graph over a long demand window against a short one, memory and step time at both ends.
 
-Runs ``rampgame run --mode ros --graph composed`` (or ``--graph processes``: each node's process apart) twice in this one invocation (default: 3400 veh/h, 70 % CAVs,
-seed 4; 600 s and 7200 s of demand, ``bridge.max_time`` raised so the long one clears its network) and, once a
-second, samples the anonymous memory of every process of the run (its heaps: Linux's ``Anonymous`` of
-``/proc/PID/smaps_rollup``; resident memory also counts its libraries' file pages, which the kernel evicts and
-reloads under load) and the bridge's progress report (``progress.json``: simulated time against wall time). Prints
-per run each process's peak anonymous memory, its memory at a tenth of the demand window and at its end, and the
-wall time per simulated step over the first and the last tenth of the demand window: what grows with the run's
-length, and how fast.
+Runs ``rampgame run --mode ros --graph composed`` (or ``--graph processes``: each node's process apart) twice in
+this one invocation (default: 3400 veh/h, 70 % CAVs, seed 4; 600 s and 7200 s of demand, ``bridge.max_time``
+raised so the long one clears its network) and, once a second, samples the anonymous memory of every process of
+the run (its heaps: Linux's ``Anonymous`` of ``/proc/PID/smaps_rollup``; resident memory also counts its
+libraries' file pages, which the kernel evicts and reloads under load) and the bridge's progress report
+(``progress.json``: simulated time against wall time). Prints per run each process's peak anonymous memory, its
+memory at a tenth of the demand window and at its end, and the wall time per simulated step over the first and
+the last tenth of the demand window: what grows with the run's length, and how fast.
 
 Run: ``source scripts/env.sh && python benchmarks/bench_soak.py`` (about 25 minutes on this 2-core machine).
 """
