@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import subprocess
 import sys
 import tempfile
@@ -103,6 +104,8 @@ def main() -> None:
                 late = [m for t, m in samples if duration * 0.9 <= t <= duration] or [samples[-1][1]]
                 print(f"  {name:>16}: peak {max(m for _, m in samples):7.1f} MB, at a tenth of the demand "
                       f"{max(early):7.1f} MB, at its end {max(late):7.1f} MB")
+                tenths = [max([m for t, m in samples if t <= duration * k / 10] or [math.nan]) for k in range(1, 11)]
+                print(f"  {'':>16}  by each tenth of the demand: {' '.join(f'{m:.1f}' for m in tenths)} MB")
             clock = result["clock"]
             print(f"  wall per step: {per_step_ms(clock, 0.0, duration / 10):.2f} ms over the first tenth, "
                   f"{per_step_ms(clock, duration * 0.9, duration):.2f} ms over the last tenth of the demand")
