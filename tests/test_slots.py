@@ -85,3 +85,30 @@ def test_more_cavs_than_slots_is_an_error_naming_slots():
         env.close()
     with pytest.raises(ValueError, match="slots must be an integer >= 1"):
         SlotEnv(MergingEnv(SHORT), slots=0)
+
+
+def test_supersuit_vectorises_the_slot_environment_and_its_auto_reset_draws_new_traffic():
+    """The way Stable-Baselines3 takes a PettingZoo environment: SuperSuit's vector env over the slots (one row per
+    slot), stepped through an episode's end into the next, which is new traffic."""
+    import supersuit
+
+    slots = SlotEnv(MergingEnv(dataclasses.replace(SHORT, duration=10.0)), slots=16)
+    vector = supersuit.concat_vec_envs_v1(supersuit.pettingzoo_env_to_vec_env_v1(slots), 1, num_cpus=0,
+                                          base_class="gymnasium")
+    try:
+        observations, _ = vector.reset(seed=3)
+        assert observations.shape == (16, slots.observation_space("cav_0").shape[0])
+        stepped = vector.vec_envs[0].par_env  # SuperSuit steps a copy of the environment it was given
+        seeds, ends = [stepped.env.episode_seed], 0
+        while ends < 2:
+            actions = np.zeros((16, 2))
+            observations, rewards, terminations, truncations, _ = vector.step(actions)
+            assert observations.shape == (16, 32) and rewards.shape == (16,)
+            if terminations.all() or truncations.all():
+                ends += 1
+                seeds.append(stepped.env.episode_seed)
+            else:
+                assert not terminations.any() and not truncations.any()  # the slots end together
+        assert seeds[0] == 3 and len(set(seeds)) == 3  # each auto-reset drew a new episode
+    finally:
+        vector.close()

@@ -29,6 +29,7 @@ class SlotEnv(ParallelEnv):
     """``env`` with a fixed agent set of ``slots`` agents (PettingZoo parallel API)."""
 
     metadata = {"name": "rampgame_merging_slots_v0", "render_modes": []}
+    render_mode = None  # nothing to render (the vector wrappers read it)
 
     def __init__(self, env: MergingEnv, slots: int = DEFAULT_SLOTS) -> None:
         if isinstance(slots, bool) or not isinstance(slots, int) or slots < 1:
