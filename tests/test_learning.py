@@ -15,6 +15,7 @@ from conftest import REPO
 from learning_helpers import random_policy
 from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_learning.merging_env import EnvConfig, MergingEnv
+from rampgame_learning.reward import RewardConfig
 from rampgame_learning.training import TrainConfig, run_episode, train
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.policy import network_action
@@ -81,6 +82,21 @@ def test_reset_without_a_seed_draws_new_traffic_from_a_reproducible_stream():
     seeds = [seed for seed, _, _ in runs[0]]
     assert seeds[0] == short.seed and len(set(seeds)) == 3
     assert len({str(traffic) for _, traffic, _ in runs[0]}) == 3  # each episode its own demand
+
+
+def test_with_the_merge_reward_every_cav_gets_the_same_cost_of_the_windows_traffic():
+    env = MergingEnv(dataclasses.replace(SHORT, duration=15.0, reward=RewardConfig(kind="merge")))
+    try:
+        env.reset(seed=3)
+        shared = []
+        while env.agents:
+            acted = list(env.agents)  # (an agent that joins in the step gets 0, as with the own reward)
+            _, rewards, _, _, _ = env.step({a: np.array([0.0, -1.0]) for a in acted})
+            assert len({rewards[a] for a in acted}) == 1
+            shared.append(rewards[acted[0]])
+    finally:
+        env.close()
+    assert all(r <= 0.0 for r in shared) and min(shared) < 0.0  # a cost: lost time, fuel, close calls
 
 
 def test_agents_join_when_their_cav_enters_and_end_when_it_leaves(tmp_path):

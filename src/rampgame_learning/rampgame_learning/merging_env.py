@@ -105,6 +105,7 @@ class MergingEnv(ParallelEnv):
         self._set_possible_agents(seed)
         self._work_dir = Path(tempfile.mkdtemp(prefix="rampgame_env_"))
         self._core = ScenarioRun(self.config.scenario_for(seed), self._work_dir / "sumo")
+        self._due = np.sort([d.time for d in self._core.departures])  # for the vehicles waiting at the entries
         self._channel = DirectChannel(self._core)
         self._strategies: dict[str, PolicyStrategy] = {}
         self._pending: dict[str, Perception] = {}
@@ -128,8 +129,10 @@ class MergingEnv(ParallelEnv):
                   for i, v in enumerate(cavs.vehicle_id)]
         before = self.agents
         self._advance(*self._channel.outputs(step, agents))
+        waiting = int(np.searchsorted(self._due, core.current.time, side="right")) - core.counters.inserted
         rewards = step_rewards(self.config.reward, self._fuel, core.current, before, core.collided,
-                               self.config.scenario.bridge.step_length)
+                               self.config.scenario.bridge.step_length, self._channel.geometry.merge_zone_length,
+                               waiting)
         self._skip_to_an_agent()
         present, finished = set(core.current.active_cavs), core.finished
         terminations = {a: a not in present for a in before}  # it left the network

@@ -60,3 +60,22 @@ def test_a_collision_costs_its_weight_once_and_a_departed_agent_only_that():
 def test_a_bad_weight_is_refused(field, value):
     with pytest.raises(ValueError, match=f"reward.{field}"):
         RewardConfig(**{field: value})
+
+
+def test_the_merge_reward_is_the_windows_lost_time_fuel_and_close_calls_shared_by_every_cav():
+    config = RewardConfig(kind="merge", window_before=50.0, window_after=20.0)
+    # zone 89 m: the window is -50 .. 109 m; "far" (s = -60) and "past" (s = 120) are outside it
+    data = _data(["a", "b", "far", "past"], [0, 0, 0, 0], [0.0, 25.0, -60.0, 120.0], [20.0, 10.0, 0.0, 0.0],
+                 accel=[0.0, 1.0, 0.0, 0.0])
+    rewards = step_rewards(config, MOVES, data, ["a", "x"], (), DT, zone_length=89.0, waiting=3)
+    fuel = MOVES.fuel_rate(np.array([20.0, 10.0]), np.array([0.0, 1.0]))
+    # lost: a 0, b 1 - 10/20 = 0.5, and the 3 waiting at the entries; close calls: a at TTC 2 s, 1 - 2/3
+    expected = -DT * ((0.5 + 3) + 0.5 * fuel.sum() + (1.0 - 2.0 / 3.0))
+    assert rewards == {"a": pytest.approx(expected), "x": pytest.approx(expected)}
+    # one collision (its two vehicles) costs its weight once, to everybody
+    collided = step_rewards(config, MOVES, data, ["a"], ("a", "b"), DT, zone_length=89.0, waiting=3)
+    assert collided["a"] == pytest.approx(expected - 100.0)
+    with pytest.raises(ValueError, match="merging zone's length"):
+        step_rewards(config, MOVES, data, ["a"], (), DT)
+    with pytest.raises(ValueError, match="reward.kind must be one of"):
+        RewardConfig(kind="team")
