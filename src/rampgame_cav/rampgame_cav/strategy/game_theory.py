@@ -73,20 +73,14 @@ class GameTheoryStrategy:
             return free_road_decision(clamp_acceleration(cfg, base), observation.v2v)
 
         # Module 1: the conflict list; CAVs that invited the ego to their game join it
-        competitors = [_from_detection(ego, d) for d in find_conflicts(cfg, ego, detections, geometry)]
+        competitors = self.competitors(ego, detections, observation.v2v, geometry)
         playing = {c.track_id for c in competitors}
-        for message in observation.v2v:
-            if message.kind == V2VKind.INVITATION and message.sender not in playing:
-                if is_game_pair(ego, message.lane, message.s, geometry):
-                    competitors.append(Competitor(message.sender, message.lane, message.s, message.speed,
-                                                  message.acceleration, message.length))
-                    playing.add(message.sender)
 
         # Module 2: conflict avoidance, a mainline vehicle changes lanes instead of playing
         avoiding = self._avoidance(step, ego, detections, geometry, base) if competitors else None
         if avoiding is not None:
             return Decision(clamp_acceleration(cfg, avoiding), target_lane=1,
-                            outgoing=_responses(observation.v2v, set()))
+                            outgoing=responses_to_invitations(observation.v2v, set()))
 
         # Modules 3-5: identify each player, form and solve its game
         acceleration = base
@@ -102,7 +96,7 @@ class GameTheoryStrategy:
             if kind != PlayerKind.LEGACY:
                 outgoing.append(OutgoingV2V(V2VKind.INVITATION, competitor.track_id, cost_lead, cost_follow))
                 self.players.record_sent(competitor.track_id, step, ego.s, cost_lead, cost_follow)
-        outgoing.extend(_responses(observation.v2v, playing))
+        outgoing.extend(responses_to_invitations(observation.v2v, playing))
 
         # the signal informs the nearest lane-0 vehicle behind the ego's front: not one the ego has chosen to follow
         yielding = any(g.role == Role.FOLLOWER and c.s <= ego.s for g, c in zip(games, competitors))
@@ -113,6 +107,19 @@ class GameTheoryStrategy:
             role = Role.FOLLOWER if any(g.role == Role.FOLLOWER for g in games) else Role.LEADER
         return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), tuple(games),
                         signal_lane)
+
+    def competitors(self, ego: EgoState, detections: tuple[Detection, ...], v2v: tuple[V2VMessage, ...],
+                    geometry: Geometry) -> list[Competitor]:
+        """Module 1: the tracks in conflict with the ego (Eq. 2), then the CAVs that invited it to their game."""
+        competitors = [_from_detection(ego, d) for d in find_conflicts(self.config, ego, detections, geometry)]
+        playing = {c.track_id for c in competitors}
+        for message in v2v:
+            if message.kind == V2VKind.INVITATION and message.sender not in playing:
+                if is_game_pair(ego, message.lane, message.s, geometry):
+                    competitors.append(Competitor(message.sender, message.lane, message.s, message.speed,
+                                                  message.acceleration, message.length))
+                    playing.add(message.sender)
+        return competitors
 
     def _avoidance(self, step: int, ego: EgoState, detections: tuple[Detection, ...], geometry: Geometry,
                    base: float) -> float | None:
@@ -294,10 +301,10 @@ def _from_shared_state(competitor: Competitor, shared: V2VMessage, age: float) -
 
 def free_road_decision(acceleration: float, v2v: tuple[V2VMessage, ...]) -> Decision:
     """The decision away from any merge: follow the lane at ``acceleration`` (clamped) and answer invitations."""
-    return Decision(acceleration, outgoing=tuple(_responses(v2v, set())) if v2v else ())
+    return Decision(acceleration, outgoing=tuple(responses_to_invitations(v2v, set())) if v2v else ())
 
 
-def _responses(v2v: tuple[V2VMessage, ...], playing: set[str]) -> list[OutgoingV2V]:
+def responses_to_invitations(v2v: tuple[V2VMessage, ...], playing: set[str]) -> list[OutgoingV2V]:
     """Responses to invitations from CAVs the ego does not play against (nothing to share)."""
     return [OutgoingV2V(V2VKind.RESPONSE, m.sender, NAN, NAN) for m in v2v
             if m.kind == V2VKind.INVITATION and m.sender not in playing]

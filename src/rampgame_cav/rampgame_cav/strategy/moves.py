@@ -1,0 +1,113 @@
+"""The game's own moves, chosen by a policy instead of by the game's solution (issue 41).
+
+A :class:`MovesStrategy` perceives as the learned policy does (:class:`~rampgame_cav.strategy.policy.PolicyStrategy`:
+the track memory, the observation vector, the filter's bounds) and acts on one of the game's moves, each made with
+the game's own code:
+
+* ``FOLLOW``: the lane's car following (speed tracking and Eq. 1); an unmerged ramp CAV asks for no merge and brakes
+  to stop before the end of the zone;
+* ``YIELD`` / ``LEAD``: against the nearest competitor of module 1 (Eq. 2's conflicts and the CAVs that invited the
+  ego), the follower's or the leader's acceleration of that pair's game (modules 4-5's actions, ``_play``), never
+  above the car following; a ramp CAV also seeks its merge through module 6 (the gap test, the liveness rules);
+  without a competitor, ``FOLLOW``;
+* ``MOVE_LEFT``: a lane-0 CAV with a competitor changes into lane 1 once module 2's gap test confirms it; else
+  ``FOLLOW``;
+* ``MERGE``: an unmerged ramp CAV merges at the car-following acceleration once module 6's gap test confirms it
+  (signalling meanwhile); else ``FOLLOW``.
+
+The V2V exchange is the game's: an invitation to every competitor not identified as legacy (module 3), with the
+ego's costs for the pair it plays, its state only for the others, and the answers to invitations. The move is the
+policy's choice every ``interval_steps`` steps and held in between (``choose``: a perception to a move).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from collections.abc import Callable
+from enum import IntEnum
+
+from rampgame_cav.strategy.config import StrategyConfig
+from rampgame_cav.strategy.conflict import is_unmerged_ramp
+from rampgame_cav.strategy.consensus import clamp_acceleration
+from rampgame_cav.strategy.game_theory import responses_to_invitations
+from rampgame_cav.strategy.model import Decision, Observation, OutgoingV2V
+from rampgame_cav.strategy.players import PlayerKind
+from rampgame_cav.strategy.policy import Perception, PolicyStrategy
+from rampgame_wire.enums import Role, V2VKind
+
+
+class Move(IntEnum):
+    """A move of the game (module docstring)."""
+
+    FOLLOW = 0
+    YIELD = 1
+    LEAD = 2
+    MOVE_LEFT = 3
+    MERGE = 4
+
+
+MoveChooser = Callable[[Perception], Move]
+
+
+class MovesStrategy(PolicyStrategy):
+    """The game's moves, one chosen by ``choose`` every ``interval_steps`` steps (0.5 s at 0.02 s by default)."""
+
+    name = "moves"
+
+    def __init__(self, config: StrategyConfig | None = None, choose: MoveChooser | None = None,
+                 interval_steps: int = 25) -> None:
+        super().__init__(config)
+        if isinstance(interval_steps, bool) or not isinstance(interval_steps, int) or interval_steps < 1:
+            raise ValueError(f"interval_steps must be an integer >= 1, got {interval_steps!r}")
+        self.choose, self.interval_steps = choose, interval_steps
+        self._move: tuple[Move, int] | None = None  # the move held and the step it was chosen at
+
+    def decide(self, observation: Observation) -> Decision:
+        """Perceive; at a decision step ask ``choose`` for the move, else hold the last one; make it."""
+        if self.choose is None:
+            raise ValueError("this MovesStrategy has no chooser: give it one, or call perceive() and act_move()")
+        perception = self.perceive(observation)
+        step = observation.step
+        if self._move is None or step - self._move[1] >= self.interval_steps:
+            self._move = (Move(self.choose(perception)), step)
+        return self.act_move(perception, self._move[0])
+
+    def act_move(self, perception: Perception, move: Move) -> Decision:
+        """The decision that makes ``move`` now, with the game's code (module docstring)."""
+        cfg, observation, tracks = self.config, perception.observation, perception.tracks
+        ego, geometry, step = observation.ego, observation.geometry, observation.step
+        competitors = self.competitors(ego, tracks, observation.v2v, geometry)
+        nearest = min(competitors, key=lambda c: abs(c.s - ego.s), default=None)
+        acceleration, role, games, costs = perception.follow_bound, Role.FREE, (), {}
+        if move in (Move.YIELD, Move.LEAD) and nearest is not None:
+            kind = self.players.kind(nearest.track_id, step)
+            record, cost_lead, cost_follow = self._play(
+                ego, nearest, kind, self._lead_acceleration(ego, tracks, nearest, perception.follow_bound), step,
+                geometry.step_length, geometry.merge_zone_length)
+            role = Role.FOLLOWER if move == Move.YIELD else Role.LEADER
+            acceleration = min(acceleration, record.acceleration_follow if role == Role.FOLLOWER
+                               else record.acceleration_lead)
+            games, costs = (dataclasses.replace(record, role=role),), {nearest.track_id: (cost_lead, cost_follow)}
+        outgoing = []
+        for competitor in competitors:  # the game's invitations: costs for the pair played, the state for others
+            if self.players.kind(competitor.track_id, step) != PlayerKind.LEGACY:
+                cost_lead, cost_follow = costs.get(competitor.track_id, (math.nan, math.nan))
+                outgoing.append(OutgoingV2V(V2VKind.INVITATION, competitor.track_id, cost_lead, cost_follow))
+                self.players.record_sent(competitor.track_id, step, ego.s, cost_lead, cost_follow)
+        outgoing.extend(responses_to_invitations(observation.v2v, {c.track_id for c in competitors}))
+        if move == Move.MOVE_LEFT and competitors:
+            avoiding = self._avoidance(step, ego, tracks, geometry, perception.follow_bound)
+            if avoiding is not None:
+                return Decision(clamp_acceleration(cfg, avoiding), target_lane=1, outgoing=tuple(outgoing))
+        target_lane = signal_lane = None
+        if is_unmerged_ramp(ego.lane, ego.s, geometry):
+            if move == Move.MERGE or role != Role.FREE:
+                yielding = role == Role.FOLLOWER and nearest.s <= ego.s
+                acceleration, target_lane, signal_lane = self._merge(step, ego, tracks, geometry, acceleration,
+                                                                     yielding)
+            else:
+                self._safe_streak = (None, 0)
+                acceleration = min(acceleration, perception.zone_end_bound)
+        return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), games,
+                        signal_lane)

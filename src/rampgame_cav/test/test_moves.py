@@ -1,0 +1,93 @@
+"""The game's moves chosen by a policy, in the kinematic sandbox: each move made with the game's own code."""
+
+from __future__ import annotations
+
+import pytest
+
+from rampgame_cav.sandbox import Vehicle, World
+from rampgame_cav.strategy import LANE_RAMP, Geometry, Origin, Role, StrategyConfig
+from rampgame_cav.strategy.moves import Move, MovesStrategy
+
+ONE_LANE = Geometry(mainline_lanes=1)
+LEGACY_AHEAD = StrategyConfig(legacy_competitor_model="constant_speed")
+
+
+def _always(move: Move):
+    return lambda perception: move
+
+
+def _pair(strategy=None, config: StrategyConfig = LEGACY_AHEAD) -> World:
+    """A ramp CAV 10 m behind a faster legacy vehicle in lane 0 (the game yields: Table 1's case)."""
+    return World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -80.0, 18.0, True, strategy=strategy),
+                  Vehicle("main.1", Origin.MAINLINE, 0, -70.0, 20.0, False)], geometry=ONE_LANE, config=config)
+
+
+def test_following_on_a_free_road_is_the_games_car_following():
+    def world(strategy=None):
+        return World([Vehicle("main.1", Origin.MAINLINE, 1, 0.0, 15.0, True, strategy=strategy),
+                      Vehicle("main.2", Origin.MAINLINE, 1, 30.0, 12.0, False)])
+
+    game, moves = world(), world(MovesStrategy(choose=_always(Move.FOLLOW)))
+    for _ in range(250):
+        game.advance()
+        moves.advance()
+        assert moves.by_id("main.1").acceleration == game.by_id("main.1").acceleration
+
+
+@pytest.mark.parametrize("move, role", [(Move.YIELD, Role.FOLLOWER), (Move.LEAD, Role.LEADER)])
+def test_yielding_or_leading_takes_that_role_of_the_games_pair_against_the_nearest_competitor(move, role):
+    game, moves = _pair(), _pair(MovesStrategy(LEGACY_AHEAD, choose=_always(move)))
+    game.advance()
+    moves.advance()
+    (_, _, played), (_, _, made) = game.games[0], moves.games[0]
+    assert played.role == Role.FOLLOWER  # what the game chose
+    assert made.role == role and made.competitor == played.competitor == "main.1"
+    assert (made.ego_cost_lead, made.ego_cost_follow) == (played.ego_cost_lead, played.ego_cost_follow)
+    wanted = played.acceleration_follow if role == Role.FOLLOWER else played.acceleration_lead
+    assert moves.by_id("ramp.1").acceleration == pytest.approx(min(wanted, 0.5 * (20.0 - 18.0)))
+    if role == Role.FOLLOWER:  # the game's own move: the same decision
+        assert moves.by_id("ramp.1").acceleration == game.by_id("ramp.1").acceleration
+
+
+def test_a_ramp_cav_merges_only_when_it_asks_and_otherwise_stops_before_the_zone_end():
+    def alone(move: Move) -> World:
+        return World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -20.0, 15.0, True,
+                              strategy=MovesStrategy(choose=_always(move)))], geometry=ONE_LANE)
+
+    merging, following = alone(Move.MERGE), alone(Move.FOLLOW)
+    merging.run(12.0)
+    following.run(20.0)
+    ramp = merging.by_id("ramp.1")
+    assert ramp.lane == 0 and 0.0 <= ramp.merged_at < ONE_LANE.merge_zone_length
+    stays = following.by_id("ramp.1")
+    assert stays.lane == LANE_RAMP and stays.speed == 0.0 and stays.s <= ONE_LANE.merge_zone_length
+
+
+def test_moving_left_is_module_2s_lane_change_and_following_keeps_the_lane():
+    def world(strategy=None) -> World:
+        return World([Vehicle("main.1", Origin.MAINLINE, 0, -40.0, 18.0, True, strategy=strategy),
+                      Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -38.0, 18.0, False)])
+
+    game, left, stay = world(), world(MovesStrategy(choose=_always(Move.MOVE_LEFT))), \
+        world(MovesStrategy(choose=_always(Move.FOLLOW)))
+    for w in (game, left, stay):
+        w.run(3.0)
+    assert game.by_id("main.1").lane == 1  # the game avoids the conflict this way too
+    assert left.by_id("main.1").lane == 1 and stay.by_id("main.1").lane == 0
+
+
+def test_the_move_is_chosen_every_interval_and_held_in_between():
+    chosen = []
+
+    def choose(perception):
+        chosen.append(perception.observation.step)
+        return Move.FOLLOW
+
+    world = World([Vehicle("main.1", Origin.MAINLINE, 1, 0.0, 15.0, True, strategy=MovesStrategy(choose=choose))])
+    world.run(2.0)  # 100 steps
+    assert chosen == [0, 25, 50, 75]
+    with pytest.raises(ValueError, match="interval_steps must be an integer >= 1"):
+        MovesStrategy(interval_steps=0)
+    with pytest.raises(ValueError, match="has no chooser"):
+        world.vehicles[0].strategy = MovesStrategy()
+        world.advance()
