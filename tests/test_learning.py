@@ -17,6 +17,7 @@ from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_learning.merging_env import EnvConfig, MergingEnv
 from rampgame_learning.reward import RewardConfig
 from rampgame_learning.training import TrainConfig, run_episode, train
+from rampgame_cav.strategy.moves import Move
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.policy import network_action
 from rampgame_fuel import FuelModel
@@ -97,6 +98,53 @@ def test_with_the_merge_reward_every_cav_gets_the_same_cost_of_the_windows_traff
     finally:
         env.close()
     assert all(r <= 0.0 for r in shared) and min(shared) < 0.0  # a cost: lost time, fuel, close calls
+
+
+MOVES = dataclasses.replace(SHORT, duration=20.0, actions="moves", decision_interval_steps=25)
+
+
+def test_the_moves_environment_passes_pettingzoos_parallel_api_test():
+    env = MergingEnv(MOVES)
+    try:
+        parallel_api_test(env, num_cycles=200)
+    finally:
+        env.close()
+
+
+def test_a_move_is_held_for_the_decision_interval_and_the_moves_change_the_traffic():
+    def episode(move: Move) -> tuple[list[int], float]:
+        steps = []
+        env = MergingEnv(MOVES, observe=lambda data: steps.append(data.step))
+        try:
+            env.reset(seed=3)
+            returned, total = [], 0.0
+            while env.agents:
+                returned.append(steps[-1])
+                total += sum(env.step({a: int(move) for a in env.agents})[1].values())
+        finally:
+            env.close()
+        return [b - a for a, b in zip(returned, returned[1:])], total
+
+    follow, merge = episode(Move.FOLLOW), episode(Move.MERGE)
+    assert follow[0].count(25) > 0.8 * len(follow[0])  # every 25 steps (more only where no CAV was active)
+    assert all(gap >= 25 for gap in follow[0][:-1])
+    assert follow[1] != merge[1]  # ramp CAVs that never ask to merge wait at the zone end
+
+
+def test_a_move_that_is_not_one_is_refused_by_name():
+    env = MergingEnv(MOVES)
+    try:
+        env.reset(seed=3)
+        with pytest.raises(ValueError, match=r"a move must be one of \[0, 1, 2, 3, 4\] \(FOLLOW, YIELD"):
+            env.step({a: 7 for a in env.agents})
+        with pytest.raises(ValueError, match="a move must be one of"):
+            env.step({a: 1.5 for a in env.agents})
+    finally:
+        env.close()
+    with pytest.raises(ValueError, match="actions must be one of"):
+        EnvConfig(actions="discrete")
+    with pytest.raises(ValueError, match="decision_interval_steps must be an integer >= 1"):
+        EnvConfig(decision_interval_steps=0)
 
 
 def test_agents_join_when_their_cav_enters_and_end_when_it_leaves(tmp_path):

@@ -30,15 +30,17 @@ from rampgame_run.direct import DirectChannel
 from rampgame_learning.reward import RewardConfig, step_rewards
 from rampgame_run.runner import RunConfig
 from rampgame_cav.runtime import AgentStep
-from rampgame_cav.strategy import Observation, StrategyConfig
+from rampgame_cav.strategy import Decision, Observation, StrategyConfig
 from rampgame_cav.strategy.batch import detections_of, ego_of
 from rampgame_cav.strategy.features import FEATURE_SIZE
+from rampgame_cav.strategy.moves import Move, MovesStrategy
 from rampgame_cav.strategy.policy import Perception, PolicyStrategy
 from rampgame_fuel import FuelModel
 from rampgame_wire.records import StepData
 from sumo_bridge.demand import departures
 from sumo_bridge.scenario import ScenarioConfig
 
+ACTION_KINDS = ("continuous", "moves")
 OBSERVATION_BOUND = 3.0  # every entry of the observation vector lies in [-3, 3] (features.py clips them)
 
 
@@ -54,6 +56,15 @@ class EnvConfig:
     scenario: ScenarioConfig = field(default_factory=ScenarioConfig)
     strategy: StrategyConfig = field(default_factory=StrategyConfig)
     reward: RewardConfig = field(default_factory=RewardConfig)
+    actions: str = "continuous"        # "continuous": [acceleration, merge request]; "moves": the game's (Move)
+    decision_interval_steps: int = 1   # steps an action is held (25: 0.5 s at 0.02 s)
+
+    def __post_init__(self) -> None:
+        if self.actions not in ACTION_KINDS:
+            raise ValueError(f"actions must be one of {ACTION_KINDS}, got {self.actions!r}")
+        if isinstance(self.decision_interval_steps, bool) or not isinstance(self.decision_interval_steps, int) \
+                or self.decision_interval_steps < 1:
+            raise ValueError(f"decision_interval_steps must be an integer >= 1, got {self.decision_interval_steps!r}")
 
     def scenario_for(self, seed: int) -> ScenarioConfig:
         """The scenario of the episode with ``seed`` (checked as every run's)."""
@@ -80,8 +91,9 @@ class MergingEnv(ParallelEnv):
         self._set_possible_agents(self.config.seed)
         self.agents: list[str] = []
         strategy = self.config.strategy
-        self._action_space = spaces.Box(np.array([strategy.accel_min, -1.0]), np.array([strategy.accel_max, 1.0]),
-                                        dtype=np.float64)
+        self._action_space = spaces.Discrete(len(Move)) if self.config.actions == "moves" else spaces.Box(
+            np.array([strategy.accel_min, -1.0]), np.array([strategy.accel_max, 1.0]), dtype=np.float64)
+        self._follow_action = np.array([strategy.accel_max, -1.0])  # the filter's car following, no merge request
         self._observation_space = spaces.Box(-OBSERVATION_BOUND, OBSERVATION_BOUND, (FEATURE_SIZE,), np.float64)
 
     @functools.lru_cache(maxsize=None)
@@ -90,8 +102,9 @@ class MergingEnv(ParallelEnv):
         return self._observation_space
 
     @functools.lru_cache(maxsize=None)
-    def action_space(self, agent: str) -> spaces.Box:
-        """Every agent's: acceleration in the vehicle's range, merge request in [-1, 1] (> 0: request)."""
+    def action_space(self, agent: str) -> spaces.Box | spaces.Discrete:
+        """Every agent's: acceleration in the vehicle's range and a merge request in [-1, 1] (> 0: request); with
+        ``actions="moves"`` one of the game's moves (:class:`~rampgame_cav.strategy.moves.Move`)."""
         return self._action_space
 
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
@@ -115,33 +128,32 @@ class MergingEnv(ParallelEnv):
         self._skip_to_an_agent()
         return self._observations(self.agents), {a: {} for a in self.agents}
 
-    def step(self, actions: dict[str, np.ndarray]) -> tuple[dict, dict, dict, dict, dict]:
-        """Apply every active CAV's action through the filter, simulate until a CAV must act again (or the end)."""
+    def step(self, actions: dict[str, np.ndarray | int]) -> tuple[dict, dict, dict, dict, dict]:
+        """Apply every active CAV's action through the filter for ``decision_interval_steps`` steps (held in
+        between), then simulate until a CAV must act again (or the end). A CAV that enters within the interval
+        follows (``Move.FOLLOW``, or the continuous action's equivalent) until its first action; its first
+        reward is 0. Rewards are summed over the interval."""
         core = self._core
         if core is None or not self.agents:
             raise ValueError("the episode is over (or was never started): call reset()")
         missing = [a for a in self.agents if a not in actions]
         if missing:
             raise ValueError(f"no action for active agents {missing}")
-        data = core.current
-        cavs, step = self._rows, data.step
-        agents = [AgentStep.stamped(step, cavs, i, self._strategies[v].act(self._pending[v], np.asarray(actions[v])))
-                  for i, v in enumerate(cavs.vehicle_id)]
-        before = self.agents
-        self._advance(*self._channel.outputs(step, agents))
-        waiting = int(np.searchsorted(self._due, core.current.time, side="right")) - core.counters.inserted
-        rewards = step_rewards(self.config.reward, self._fuel, core.current, before, core.collided,
-                               self.config.scenario.bridge.step_length, self._channel.geometry.merge_zone_length,
-                               waiting)
-        self._skip_to_an_agent()
+        acting = list(self.agents)
+        held = {a: self._checked(actions[a]) for a in acting}
+        rewards = dict.fromkeys(acting, 0.0)
+        for _ in range(self.config.decision_interval_steps):
+            self._simulate_step(held, rewards)
+            if core.finished or not set(acting) & set(core.current.active_cavs):
+                break
         present, finished = set(core.current.active_cavs), core.finished
-        terminations = {a: a not in present for a in before}  # it left the network
-        truncations = {a: a in present and finished for a in before}  # the run ended with it still in it
+        terminations = {a: a not in present for a in acting}  # it left the network
+        truncations = {a: a in present and finished for a in acting}  # the run ended with it still in it
         joined = [a for a in self.agents if a not in rewards]
         for table, value in ((rewards, 0.0), (terminations, False), (truncations, False)):
             table.update(dict.fromkeys(joined, value))
-        observations = self._observations([*before, *joined])
-        for agent in before:  # an agent that ended has had its last observation
+        observations = self._observations([*acting, *joined])
+        for agent in acting:  # an agent that ended has had its last observation
             if terminations[agent] or truncations[agent]:
                 del self._vectors[agent]
         return observations, rewards, terminations, truncations, {a: {} for a in observations}
@@ -162,6 +174,39 @@ class MergingEnv(ParallelEnv):
         return self._core.counters
 
     # -- internals ----------------------------------------------------------------------
+    def _checked(self, action: np.ndarray | int) -> np.ndarray | Move:
+        """An agent's action as its strategy takes it (a move is an integer of ``Move``)."""
+        if self.config.actions == "moves":
+            if isinstance(action, np.ndarray) and action.shape in ((), (1,)):
+                action = action.reshape(()).item()
+            if isinstance(action, bool) or not isinstance(action, (int, np.integer)) or action not in iter(Move):
+                raise ValueError(f"a move must be one of {[int(m) for m in Move]} ({', '.join(m.name for m in Move)})"
+                                 f", got {action!r}")
+            return Move(int(action))
+        return np.asarray(action)
+
+    def _simulate_step(self, held: dict, rewards: dict[str, float]) -> None:
+        """One simulated step: every active CAV acts (``held``'s action, or follows), rewards added for ``held``'s."""
+        core = self._core
+        data = core.current
+        cavs, step = self._rows, data.step
+        agents = [AgentStep.stamped(step, cavs, i, self._act(v, held.get(v))) for i, v in enumerate(cavs.vehicle_id)]
+        before = self.agents
+        self._advance(*self._channel.outputs(step, agents))
+        waiting = int(np.searchsorted(self._due, core.current.time, side="right")) - core.counters.inserted
+        for agent, reward in step_rewards(self.config.reward, self._fuel, core.current, before, core.collided,
+                                          self.config.scenario.bridge.step_length,
+                                          self._channel.geometry.merge_zone_length, waiting).items():
+            if agent in rewards:
+                rewards[agent] += reward
+        self._skip_to_an_agent()
+
+    def _act(self, vehicle_id: str, action: np.ndarray | Move | None) -> Decision:
+        strategy, perception = self._strategies[vehicle_id], self._pending[vehicle_id]
+        if self.config.actions == "moves":
+            return strategy.act_move(perception, Move.FOLLOW if action is None else action)
+        return strategy.act(perception, self._follow_action if action is None else action)
+
     def _next_seed(self, seed: int | None) -> int:
         if seed is not None:
             self._seeds = np.random.default_rng(int(seed))
@@ -202,7 +247,8 @@ class MergingEnv(ParallelEnv):
         for i, vehicle_id in enumerate(cavs.vehicle_id):
             strategy = self._strategies.get(vehicle_id)
             if strategy is None:
-                strategy = self._strategies[vehicle_id] = PolicyStrategy(config)
+                strategy = self._strategies[vehicle_id] = MovesStrategy(config) if self.config.actions == "moves" \
+                    else PolicyStrategy(config)
             perception = strategy.perceive(Observation(data.step, ego_of(cavs, i), detections_of(radar, i),
                                                        inbox.get(vehicle_id, ()), geometry))
             self._pending[vehicle_id] = perception
