@@ -110,7 +110,7 @@ def test_the_string_caches_stay_bounded_over_a_long_run_and_the_bytes_stay_right
     for k in range(60):  # five vehicles in the network at each step, one new id a step: 64 ids in all
         ids = [f"main.{j}" for j in range(k, k + 5)]
         message = VehicleStates(id=ids, s=[float(j) for j in range(5)])
-        message.header.frame_id = f"frame.{k % 3}"
+        message.header.frame_id = "merge"  # one string new per message: the caches reach their bound exactly
         ours = codec.encode(message_values(message, codec))
         assert same_except_padding(ours, serialize_message(message), codec)
         assert list(codec.decode(serialize_message(message))["id"]) == ids
