@@ -52,7 +52,6 @@ def main() -> None:
         core = ScenarioRun(config.scenario, Path(work) / "sumo")
         collector = MetricsCollector(config.scenario.bridge.step_length, core.frame.merge_zone_length)
         agents = DirectAgents(core, config.strategy_name, config.strategy)
-        departure_times = sorted(d.time for d in core.departures)
         marks = [args.duration * k / 10 for k in range(1, 11)]
         snapshots = []
         print(f"{args.demand:g} veh/h, {args.penetration:.0%} CAVs, seed {args.seed}, {args.duration:g} s of demand")
@@ -67,12 +66,11 @@ def main() -> None:
             if core.current.time >= marks[0]:
                 marks.pop(0)
                 progress = core.progress()
-                due = sum(1 for t in departure_times if t <= progress.time)
                 kept = sum(len(p) for p in collector.positions.values())
                 live = tracemalloc.get_traced_memory()[0] / MB if args.trace else float("nan")
                 now = time.perf_counter()
                 print(f"{progress.time:6.0f} {anonymous_mb():8.1f} {live:10.1f} "
-                      f"{progress.in_network:10d} {due - progress.inserted:8d} {kept:14d} "
+                      f"{progress.in_network:10d} {core.waiting():8d} {kept:14d} "
                       f"{1000 * (now - since) / steps:8.2f}", flush=True)
                 since, steps = time.perf_counter(), 0
                 if args.trace and (not snapshots or not marks):  # the first tenth and the end

@@ -118,7 +118,6 @@ class MergingEnv(ParallelEnv):
         self._set_possible_agents(seed)
         self._work_dir = Path(tempfile.mkdtemp(prefix="rampgame_env_"))
         self._core = ScenarioRun(self.config.scenario_for(seed), self._work_dir / "sumo")
-        self._due = np.sort([d.time for d in self._core.departures])  # for the vehicles waiting at the entries
         self._channel = DirectChannel(self._core)
         self._strategies: dict[str, PolicyStrategy] = {}
         self._pending: dict[str, Perception] = {}
@@ -193,10 +192,9 @@ class MergingEnv(ParallelEnv):
         agents = [AgentStep.stamped(step, cavs, i, self._act(v, held.get(v))) for i, v in enumerate(cavs.vehicle_id)]
         before = self.agents
         self._advance(*self._channel.outputs(step, agents))
-        waiting = int(np.searchsorted(self._due, core.current.time, side="right")) - core.counters.inserted
         for agent, reward in step_rewards(self.config.reward, self._fuel, core.current, before, core.collided,
                                           self.config.scenario.bridge.step_length,
-                                          self._channel.geometry.merge_zone_length, waiting).items():
+                                          self._channel.geometry.merge_zone_length, core.waiting()).items():
             if agent in rewards:
                 rewards[agent] += reward
         self._skip_to_an_agent()

@@ -92,6 +92,7 @@ class ScenarioRun:
         drawn = departures(scenario.demand, self.frame.mainline_lanes) if demand is None else demand
         self.departures: list[Departure] = with_human_driver(drawn, scenario.bridge.human_vehicle)
         self._origin = {d.vehicle_id: d.origin for d in self.departures}
+        self._due = np.sort([d.time for d in self.departures])  # departure times, for the backlog
         self._cav_ids = {d.vehicle_id for d in self.departures if d.type_id == CAV_TYPE}
         route_file = self.work_dir / "scenario.rou.xml"
         route_file.write_text(routes_xml(scenario.demand, scenario.vehicles, self.departures,
@@ -123,6 +124,10 @@ class ScenarioRun:
         """How far the run is."""
         return Progress(self.current.time, self.scenario.demand.duration, self.counters.inserted,
                         len(self.departures), len(self.current.ids))
+
+    def waiting(self) -> int:
+        """The vehicles due at the entries by now and not yet inserted by SUMO (the backlog)."""
+        return int(np.searchsorted(self._due, self.current.time, side="right")) - self.counters.inserted
 
     def host_of(self, vehicle_id: str) -> str | None:
         """The host whose command drove the CAV in the last step (its lease), or None."""
