@@ -4,6 +4,7 @@ the trainer's reproducibility, and the command's errors."""
 from __future__ import annotations
 
 import dataclasses
+import functools
 import subprocess
 import sys
 
@@ -14,6 +15,7 @@ from pettingzoo.test import parallel_api_test
 from conftest import REPO
 from learning_helpers import random_policy
 from rampgame_run.direct import DirectAgents, run_direct
+from rampgame_learning.cloning import Demonstrations, Demonstrator
 from rampgame_learning.merging_env import EnvConfig, MergingEnv
 from rampgame_learning.reward import RewardConfig
 from rampgame_learning.training import TrainConfig, run_episode, train
@@ -265,3 +267,44 @@ def test_a_sweep_puts_a_policy_beside_a_builtin_strategy(tmp_path):
     assert (runs / "policy-merge" / "d3400_p1_s1" / "metrics.json").exists()
     rows = (tmp_path / "sweep" / "results.csv").read_text()
     assert f"policy:{policy}" in rows and "Strategies side by side" in (tmp_path / "sweep" / "report.md").read_text()
+
+
+def test_the_demonstrator_in_direct_mode_gives_the_games_run_metric_for_metric(tmp_path):
+    """Cloning's demonstrations come from the game's own runs: the demonstrator changes nothing of them."""
+    scenario = SHORT.scenario_for(SHORT.seed)
+    sink = Demonstrations([], [])
+    collected = []
+    for name, strategy in (("game", "game_theory"), ("shown", functools.partial(Demonstrator, sink=sink))):
+        collector = MetricsCollector(scenario.bridge.step_length, 89.0)
+        core = ScenarioRun(scenario, tmp_path / name)
+        try:
+            run_direct(core, DirectAgents(core, strategy, SHORT.strategy, batched=False), collector.observe_data)
+            collected.append((collector.result(FuelModel.load()), vars(core.counters).copy()))
+        finally:
+            core.close()
+    assert collected[0] == collected[1]
+    vectors, moves = sink.arrays()
+    assert len(moves) > 100 and set(np.unique(moves)) >= {Move.YIELD, Move.LEAD, Move.MERGE}
+
+
+def test_training_the_moves_is_reproducible_with_any_jobs_and_writes_the_clone_beside_the_policy(tmp_path):
+    tiny = ["train", "--actions", "moves", "--penetrations", "0.7", "--demonstration-seeds", "1", "--dagger-rounds",
+            "1", "--generations", "1", "--population", "2", "--episode-seeds", "1", "--duration", "20",
+            "--end-time", "40", "--hidden", "4"]
+    for jobs in ("1", "2"):
+        result = _cli(*tiny, "--jobs", jobs, "--out", str(tmp_path / jobs / "m.npz"))
+        assert result.returncode == 0, result.stderr
+    one, two = (PolicyNetwork.load(tmp_path / jobs / "m.npz") for jobs in ("1", "2"))
+    clone_one, clone_two = (PolicyNetwork.load(tmp_path / jobs / "m_clone.npz") for jobs in ("1", "2"))
+    assert np.array_equal(one.flat(), two.flat()) and np.array_equal(clone_one.flat(), clone_two.flat())
+    assert one.actions == clone_one.actions == "moves" and one.decision_interval_steps == 25
+    assert not np.array_equal(one.flat(), clone_one.flat())  # CMA-ES moved the mean
+    assert one.provenance["command"].startswith("rampgame train --actions moves") and "--sigma 0.05" in \
+        one.provenance["command"]
+    assert [r["round"] for r in one.provenance["clone"]["rounds"]] == [0, 1]
+    assert len(one.provenance["history"]) == 1 and (tmp_path / "1" / "m.csv").exists()
+    run = _cli("run", "--demand", "3400", "--penetration", "0.7", "--duration", "10", "--mode", "direct",
+               "--strategy", f"policy:{tmp_path / '1' / 'm_clone.npz'}", "--out", str(tmp_path / "run"))
+    assert run.returncode == 0, run.stderr
+    wrong = _cli("train", "--actions", "moves", "--elite", "2", "--out", str(tmp_path / "x.npz"))
+    assert wrong.returncode == 2 and "not an option of --actions moves: --elite" in wrong.stderr

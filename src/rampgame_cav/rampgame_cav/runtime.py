@@ -16,6 +16,7 @@ from dataclasses import dataclass
 from rampgame_cav.strategy import (Decision, GameTheoryStrategy, Geometry, Origin, StrategyConfig, V2VMessage,
                                    strategy_factory)
 from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, Inbox, PerVehicleBatch, RadarRows
+from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_wire.records import Command
 
 
@@ -48,9 +49,11 @@ class AgentStep:
 class AgentHost:
     """The decision loop of every CAV a host holds, around a merging strategy."""
 
-    def __init__(self, strategy: str, config: StrategyConfig, geometry: Geometry, batched: bool = True) -> None:
+    def __init__(self, strategy: str | StrategyFactory, config: StrategyConfig, geometry: Geometry,
+                 batched: bool = True) -> None:
+        """``strategy``: a name for the registry, or the factory itself."""
         self.geometry = geometry
-        factory = strategy_factory(strategy)
+        factory = strategy_factory(strategy) if isinstance(strategy, str) else strategy
         self._decider = GameTheoryBatch(config, geometry) if batched and factory is GameTheoryStrategy \
             else PerVehicleBatch(factory, config, geometry)
 

@@ -59,6 +59,10 @@ def test_a_ramp_cav_merges_only_when_it_asks_and_otherwise_stops_before_the_zone
     following.run(20.0)
     ramp = merging.by_id("ramp.1")
     assert ramp.lane == 0 and 0.0 <= ramp.merged_at < ONE_LANE.merge_zone_length
+    for move in (Move.YIELD, Move.LEAD):  # no competitor to play: the merge is sought all the same
+        paired = alone(move)
+        paired.run(12.0)
+        assert paired.by_id("ramp.1").merged_at == ramp.merged_at
     stays = following.by_id("ramp.1")
     assert stays.lane == LANE_RAMP and stays.speed == 0.0 and stays.s <= ONE_LANE.merge_zone_length
 

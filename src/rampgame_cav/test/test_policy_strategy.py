@@ -11,6 +11,8 @@ from rampgame_cav.sandbox import Vehicle, World
 from rampgame_cav.strategy import (LANE_RAMP, Detection, EgoState, Geometry, Observation, Origin, StrategyConfig,
                                    V2VKind, V2VMessage)
 from rampgame_cav.strategy.features import FEATURE_NAMES, FEATURE_SIZE, nearest_tracks, observation_vector
+from rampgame_cav.strategy.model import Move
+from rampgame_cav.strategy.moves import MovesStrategy, NetworkChooser
 from rampgame_cav.strategy.network import POLICY_FORMAT, PolicyNetwork
 from rampgame_cav.strategy.policy import PolicyStrategy, network_action
 from rampgame_cav.strategy.registry import strategy_factory, strategy_folder
@@ -222,3 +224,46 @@ def test_four_policy_cavs_merge_in_the_sandbox_without_a_collision():
     assert all(v.lane == 0 for v in world.vehicles)
     assert all(0.0 <= v.merged_at < GEOMETRY.merge_zone_length for v in ramp)
     assert min_gap > 0.0
+
+
+# -- a moves policy -------------------------------------------------------------------------------------------------
+def _moves_network(logits, inputs: int = FEATURE_SIZE, interval: int = 25) -> PolicyNetwork:
+    """A moves network that ignores its input and outputs ``logits``."""
+    return PolicyNetwork((np.zeros((inputs, 1)), np.zeros((1, len(Move)))), (np.zeros(1), np.array(logits, float)),
+                         actions="moves", decision_interval_steps=interval)
+
+
+def test_a_moves_policy_file_keeps_its_kind_and_interval_and_an_older_file_is_continuous(tmp_path):
+    _moves_network([0.0, 0.0, 3.0, 0.0, 1.0], interval=10).save(tmp_path / "moves.npz")
+    loaded = PolicyNetwork.load(tmp_path / "moves.npz")
+    assert loaded.actions == "moves" and loaded.decision_interval_steps == 10
+    assert PolicyNetwork.parameter_count(4, (3,), "moves") == 4 * 3 + 3 + 3 * 5 + 5
+    older = _archive(tmp_path / "older.npz", format=np.array(POLICY_FORMAT), w0=np.zeros((3, 2)), b0=np.zeros(2))
+    assert PolicyNetwork.load(older).actions == "continuous" and PolicyNetwork.load(older).decision_interval_steps == 1
+
+
+@pytest.mark.parametrize("arrays, reason", [
+    ({"actions": np.array("moves"), "w0": np.zeros((3, 2)), "b0": np.zeros(2)}, "'moves' policy must have 5 outputs"),
+    ({"actions": np.array("jumps"), "w0": np.zeros((3, 2)), "b0": np.zeros(2)}, "actions must be one of"),
+    ({"decision_interval_steps": np.array(5), "w0": np.zeros((3, 2)), "b0": np.zeros(2)}, "1 for a continuous"),
+    ({"actions": np.array("moves"), "decision_interval_steps": np.array(0), "w0": np.zeros((3, 5)),
+      "b0": np.zeros(5)}, "must be an integer >= 1"),
+    ({"actions": np.array("moves"), "decision_interval_steps": np.array(2.5), "w0": np.zeros((3, 5)),
+      "b0": np.zeros(5)}, "must be one integer"),
+])
+def test_a_malformed_moves_policy_is_refused_with_the_reason(tmp_path, arrays, reason):
+    with pytest.raises(ValueError, match=reason):
+        PolicyNetwork.load(_archive(tmp_path / "p.npz", format=np.array(POLICY_FORMAT), **arrays))
+
+
+def test_the_registry_makes_a_moves_policy_a_moves_strategy_that_chooses_its_largest_logit(tmp_path):
+    _moves_network([0.0, 0.5, 3.0, 0.0, 3.0], interval=7).save(tmp_path / "moves.npz")
+    strategy = strategy_factory(f"policy:{tmp_path / 'moves.npz'}")(CONFIG)
+    assert isinstance(strategy, MovesStrategy) and strategy.interval_steps == 7
+    perception = strategy.perceive(Observation(0, EgoState("ego", Origin.MAINLINE, 0, -40.0, 18.0, 0.0, 5.0), (), (),
+                                               GEOMETRY))
+    assert strategy.choose(perception) == Move.LEAD  # 3.0 twice: the first of the equals
+    with pytest.raises(ValueError, match="needs a 'continuous' policy"):
+        PolicyStrategy(CONFIG, _moves_network([0.0] * 5))
+    with pytest.raises(ValueError, match="needs a 'moves' policy"):
+        NetworkChooser(_network(0.0, 1.0))

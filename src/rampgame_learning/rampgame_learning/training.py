@@ -23,6 +23,7 @@ import numpy as np
 
 from rampgame_learning.merging_env import EnvConfig, MergingEnv
 from rampgame_cav.strategy.features import FEATURE_SIZE
+from rampgame_cav.strategy.moves import network_move
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.policy import network_action
 
@@ -70,6 +71,7 @@ class EpisodeResult:
     cav_seconds: float   # simulated seconds summed over the CAVs that acted
     collisions: int
     cav_collisions: int
+    team_reward: float = 0.0  # the sum over the steps of the acting CAVs' mean reward (the merge reward's return)
 
 
 def initial_mean(hidden: tuple[int, ...]) -> np.ndarray:
@@ -81,19 +83,28 @@ def initial_mean(hidden: tuple[int, ...]) -> np.ndarray:
 
 
 def run_episode(env_config: EnvConfig, network: PolicyNetwork, seed: int) -> EpisodeResult:
-    """One episode with every CAV driven by ``network`` (through the safety filter)."""
+    """One episode with every CAV driven by ``network`` (through the safety filter; a ``"moves"`` network makes
+    the game's moves, ``env_config.actions`` must then be ``"moves"``)."""
+    if (network.actions == "moves") != (env_config.actions == "moves"):
+        raise ValueError(f"a {network.actions!r} policy cannot act in an environment of {env_config.actions!r} "
+                         f"actions")
     env = MergingEnv(env_config)
-    reward = cav_seconds = 0.0
+    reward = cav_seconds = team = 0.0
     try:
         observations, _ = env.reset(seed=seed)
-        dt = env_config.scenario.bridge.step_length
+        held = env_config.scenario.bridge.step_length * env_config.decision_interval_steps
         while env.agents:
-            actions = {a: network_action(env_config.strategy, network, observations[a]) for a in env.agents}
-            cav_seconds += len(actions) * dt
+            acting = env.agents
+            if network.actions == "moves":
+                actions = {a: int(network_move(network, observations[a])) for a in acting}
+            else:
+                actions = {a: network_action(env_config.strategy, network, observations[a]) for a in acting}
+            cav_seconds += len(actions) * held
             observations, rewards, _, _, _ = env.step(actions)
             reward += sum(rewards.values())
+            team += sum(rewards[a] for a in acting) / len(acting)
         counters = env.counters
-        return EpisodeResult(reward, cav_seconds, counters.collisions, counters.cav_collisions)
+        return EpisodeResult(reward, cav_seconds, counters.collisions, counters.cav_collisions, team)
     finally:
         env.close()
 
@@ -140,7 +151,7 @@ def train(config: TrainConfig, jobs: int = 1, log_file: Path | None = None, prog
                      f"{row['best_fitness']:.4f}, elite {row['elite_fitness']:.4f}, collisions {row['collisions']}, "
                      f"{row['wall_s']:.0f} s")
             if log_file is not None:
-                _write_history(log_file, history)
+                write_history(log_file, history)
     settings = {"seed": config.seed, "generations": config.generations, "population": config.population,
                 "elite": config.elite, "initial_std": config.initial_std, "min_std": config.min_std,
                 "hidden": list(config.hidden), "penetrations": list(config.penetrations),
@@ -150,7 +161,8 @@ def train(config: TrainConfig, jobs: int = 1, log_file: Path | None = None, prog
                                    {"method": "cross-entropy", "settings": settings, "history": history})
 
 
-def _write_history(path: Path, history: list[dict]) -> None:
+def write_history(path: Path, history: list[dict]) -> None:
+    """The per-generation history as a CSV file (rewritten after each generation)."""
     with open(path, "w", newline="") as f:
         writer = csv.DictWriter(f, fieldnames=list(history[0]))
         writer.writeheader()

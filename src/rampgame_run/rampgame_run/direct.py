@@ -17,6 +17,7 @@ from rampgame_cav.lockstep import V2VMailbox
 from rampgame_cav.runtime import AgentHost, AgentStep
 from rampgame_cav.strategy import Geometry, StrategyConfig
 from rampgame_cav.strategy.batch import CavRows, Inbox, RadarRows
+from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_wire.conversions import radar_targets
 from rampgame_wire.records import Command, StepData
 
@@ -62,7 +63,7 @@ class DirectChannel:
 class DirectAgents:
     """Every CAV's agent, driven from StepData in-process (``batched``: see :class:`AgentHost`)."""
 
-    def __init__(self, core: ScenarioRun, strategy: str = "game_theory",
+    def __init__(self, core: ScenarioRun, strategy: str | StrategyFactory = "game_theory",
                  strategy_config: StrategyConfig | None = None, batched: bool = True) -> None:
         self.core = core
         self.channel = DirectChannel(core)

@@ -15,6 +15,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from enum import IntEnum
 
 from rampgame_wire.enums import GameType, Origin, Role, V2VKind
 from rampgame_wire.records import V2VMessage
@@ -122,6 +123,16 @@ class GameRecord:
     competitor_cost_follow: float
     acceleration_lead: float
     acceleration_follow: float
+
+
+class Move(IntEnum):
+    """A move of the game, as a learned policy chooses it (:mod:`rampgame_cav.strategy.moves` makes each)."""
+
+    FOLLOW = 0
+    YIELD = 1
+    LEAD = 2
+    MOVE_LEFT = 3
+    MERGE = 4
 
 
 @dataclass(slots=True)

@@ -8,8 +8,8 @@ the game's own code:
   to stop before the end of the zone;
 * ``YIELD`` / ``LEAD``: against the nearest competitor of module 1 (Eq. 2's conflicts and the CAVs that invited the
   ego), the follower's or the leader's acceleration of that pair's game (modules 4-5's actions, ``_play``), never
-  above the car following; a ramp CAV also seeks its merge through module 6 (the gap test, the liveness rules);
-  without a competitor, ``FOLLOW``;
+  above the car following; without a competitor the car following. An unmerged ramp CAV also seeks its merge
+  through module 6 (the gap test, the liveness rules), with a competitor or without, as the game's always does;
 * ``MOVE_LEFT``: a lane-0 CAV with a competitor changes into lane 1 once module 2's gap test confirms it; else
   ``FOLLOW``;
 * ``MERGE``: an unmerged ramp CAV merges at the car-following acceleration once module 6's gap test confirms it
@@ -25,29 +25,41 @@ from __future__ import annotations
 import dataclasses
 import math
 from collections.abc import Callable
-from enum import IntEnum
+from dataclasses import dataclass
+
+import numpy as np
 
 from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.conflict import is_unmerged_ramp
 from rampgame_cav.strategy.consensus import clamp_acceleration
 from rampgame_cav.strategy.game_theory import responses_to_invitations
-from rampgame_cav.strategy.model import Decision, Observation, OutgoingV2V
+from rampgame_cav.strategy.model import Decision, Move, Observation, OutgoingV2V
+from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.players import PlayerKind
 from rampgame_cav.strategy.policy import Perception, PolicyStrategy
 from rampgame_wire.enums import Role, V2VKind
 
 
-class Move(IntEnum):
-    """A move of the game (module docstring)."""
-
-    FOLLOW = 0
-    YIELD = 1
-    LEAD = 2
-    MOVE_LEFT = 3
-    MERGE = 4
-
-
 MoveChooser = Callable[[Perception], Move]
+
+
+def network_move(network: PolicyNetwork, vector: np.ndarray) -> Move:
+    """The move a ``"moves"`` network chooses for an observation vector: its largest logit (the first of equals)."""
+    return Move(int(np.argmax(network.outputs(vector))))
+
+
+@dataclass(frozen=True)
+class NetworkChooser:
+    """A ``"moves"`` network as a :data:`MoveChooser`."""
+
+    network: PolicyNetwork
+
+    def __post_init__(self) -> None:
+        if self.network.actions != "moves":
+            raise ValueError(f"a move chooser needs a 'moves' policy, this one's actions are {self.network.actions!r}")
+
+    def __call__(self, perception: Perception) -> Move:
+        return network_move(self.network, perception.vector)
 
 
 class MovesStrategy(PolicyStrategy):
@@ -67,8 +79,11 @@ class MovesStrategy(PolicyStrategy):
         """Perceive; at a decision step ask ``choose`` for the move, else hold the last one; make it."""
         if self.choose is None:
             raise ValueError("this MovesStrategy has no chooser: give it one, or call perceive() and act_move()")
-        perception = self.perceive(observation)
-        step = observation.step
+        return self.decide_perceived(self.perceive(observation))
+
+    def decide_perceived(self, perception: Perception) -> Decision:
+        """:meth:`decide` once this step's inputs are perceived."""
+        step = perception.observation.step
         if self._move is None or step - self._move[1] >= self.interval_steps:
             self._move = (Move(self.choose(perception)), step)
         return self.act_move(perception, self._move[0])
@@ -102,7 +117,7 @@ class MovesStrategy(PolicyStrategy):
                 return Decision(clamp_acceleration(cfg, avoiding), target_lane=1, outgoing=tuple(outgoing))
         target_lane = signal_lane = None
         if is_unmerged_ramp(ego.lane, ego.s, geometry):
-            if move == Move.MERGE or role != Role.FREE:
+            if move in (Move.YIELD, Move.LEAD, Move.MERGE):
                 yielding = role == Role.FOLLOWER and nearest.s <= ego.s
                 acceleration, target_lane, signal_lane = self._merge(step, ego, tracks, geometry, acceleration,
                                                                      yielding)

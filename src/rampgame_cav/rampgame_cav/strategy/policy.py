@@ -19,10 +19,8 @@ and the filter.
 
 from __future__ import annotations
 
-import functools
 import math
 from dataclasses import dataclass
-from pathlib import Path
 
 import numpy as np
 
@@ -31,13 +29,10 @@ from rampgame_cav.strategy.conflict import find_conflicts, is_unmerged_ramp, pla
 from rampgame_cav.strategy.consensus import clamp_acceleration, stop_before_acceleration
 from rampgame_cav.strategy.features import FEATURE_SIZE, observation_vector
 from rampgame_cav.strategy.game_theory import GameTheoryStrategy
-from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_cav.strategy.model import Decision, Detection, EgoState, Geometry, Observation, OutgoingV2V
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.players import PlayerKind
 from rampgame_wire.enums import V2VKind
-
-POLICY_PREFIX = "policy:"
 
 
 @dataclass(slots=True)
@@ -68,6 +63,9 @@ class PolicyStrategy(GameTheoryStrategy):
         super().__init__(config)
         if network is not None:
             check_observation_size(network, "the policy")
+            if network.actions != "continuous":
+                raise ValueError(f"a PolicyStrategy needs a 'continuous' policy, this one's actions are "
+                                 f"{network.actions!r} (a 'moves' policy drives a MovesStrategy)")
         self.network = network
 
     def decide(self, observation: Observation) -> Decision:
@@ -79,9 +77,13 @@ class PolicyStrategy(GameTheoryStrategy):
 
     def perceive(self, observation: Observation) -> Perception:
         """Update the track memory and the V2V bookkeeping with this step's inputs; the observation vector."""
-        cfg, ego, geometry = self.config, observation.ego, observation.geometry
         tracks = self.tracked(observation)
-        self.observe(observation.step, ego.lane, observation.v2v)
+        self.observe(observation.step, observation.ego.lane, observation.v2v)
+        return self.perception_of(observation, tracks)
+
+    def perception_of(self, observation: Observation, tracks: tuple[Detection, ...]) -> Perception:
+        """The perception of this step's ``tracks`` (the track memory's output), changing no state."""
+        cfg, ego, geometry = self.config, observation.ego, observation.geometry
         follow = clamp_acceleration(cfg, self._lane_acceleration(ego, tracks, ego.lane))
         zone_end = stop_before_acceleration(cfg, ego.speed, geometry.merge_zone_length - ego.s) \
             if is_unmerged_ramp(ego.lane, ego.s, geometry) else math.inf
@@ -124,10 +126,3 @@ def check_observation_size(network: PolicyNetwork, what: str) -> None:
     if network.observation_size != FEATURE_SIZE:
         raise ValueError(f"{what} takes {network.observation_size} observation entries, this version's "
                          f"observation has {FEATURE_SIZE} (docs/learning.md): retrain it")
-
-
-def policy_factory(name: str) -> StrategyFactory:
-    """The factory of ``policy:FILE``: the file read and checked once, one strategy per CAV around it."""
-    network = PolicyNetwork.load(Path(name[len(POLICY_PREFIX):]))
-    check_observation_size(network, f"policy {name!r}")
-    return functools.partial(PolicyStrategy, network=network)

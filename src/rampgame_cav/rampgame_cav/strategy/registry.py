@@ -9,15 +9,20 @@ some of its parameters set, so a sweep can put it beside the others by name.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import importlib
 import re
-from pathlib import PurePath
+from pathlib import Path, PurePath
 
 from rampgame_cav.strategy.fifo import FifoStrategy
 from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_cav.strategy.game_theory import GameTheoryStrategy
-from rampgame_cav.strategy.policy import POLICY_PREFIX, policy_factory
+from rampgame_cav.strategy.moves import MovesStrategy, NetworkChooser
+from rampgame_cav.strategy.network import PolicyNetwork
+from rampgame_cav.strategy.policy import PolicyStrategy, check_observation_size
+
+POLICY_PREFIX = "policy:"
 
 BUILTIN_STRATEGIES: dict[str, StrategyFactory] = {GameTheoryStrategy.name: GameTheoryStrategy,
                                                   FifoStrategy.name: FifoStrategy}
@@ -32,6 +37,17 @@ def resolve_preset(name: str, config: StrategyConfig) -> tuple[str, StrategyConf
         return name, config
     strategy, values = STRATEGY_PRESETS[name]
     return strategy, dataclasses.replace(config, **values)
+
+
+def policy_factory(name: str) -> StrategyFactory:
+    """The factory of ``policy:FILE``: the file read and checked once, one strategy per CAV around it (a
+    continuous policy's :class:`PolicyStrategy`, a moves policy's :class:`MovesStrategy`)."""
+    network = PolicyNetwork.load(Path(name[len(POLICY_PREFIX):]))
+    check_observation_size(network, f"policy {name!r}")
+    if network.actions == "moves":
+        return functools.partial(MovesStrategy, choose=NetworkChooser(network),
+                                 interval_steps=network.decision_interval_steps)
+    return functools.partial(PolicyStrategy, network=network)
 
 
 def strategy_factory(name: str) -> StrategyFactory:

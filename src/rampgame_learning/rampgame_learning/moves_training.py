@@ -1,0 +1,190 @@
+"""``rampgame train --actions moves``: a moves policy cloned from the game, then improved with CMA-ES.
+
+1. **Demonstrations**: the game drives ``demonstration_seeds`` runs at each training penetration; every CAV where
+   merges happen writes down its observation vector and the game's move every ``sample_every`` steps
+   (:mod:`rampgame_learning.cloning`).
+2. **Cloning** with DAgger: a classifier fitted to them (scikit-learn's ``MLPClassifier``), then
+   ``dagger_rounds`` times: the clone drives one run per penetration, the game labels the states it reaches, the
+   classifier is fitted again on everything gathered. The result is the *clone*, written beside the policy.
+3. **Improvement**: CMA-ES (the ``cma`` package, diagonal covariance: linear cost in the ~600 parameters, the
+   variant for many parameters and few evaluations) from the clone's parameters; each generation's candidates and
+   its mean run the same episodes (common random numbers: ``episode_seeds`` seeds at each penetration) in the
+   learning environment with the moves as actions and the shared merge reward; a candidate's fitness is its mean
+   episode return (:attr:`~rampgame_learning.training.EpisodeResult.team_reward`). The final policy is the
+   search's mean.
+
+Seeds: demonstrations from ``DEMONSTRATION_SEED_BASE``, DAgger's runs from ``DAGGER_SEED_BASE``, generation g's
+episodes from ``TRAINING_SEED_BASE + g * episode_seeds``: never an evaluation seed (1-5). The same settings and
+``seed`` give the same two policies bit for bit, with any number of jobs (one BLAS thread for the fit).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import multiprocessing
+import time
+from collections.abc import Callable
+from concurrent.futures import ProcessPoolExecutor
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from rampgame_cav.strategy.features import FEATURE_SIZE
+from rampgame_cav.strategy.model import Move
+from rampgame_cav.strategy.network import PolicyNetwork
+from rampgame_learning.cloning import demonstrate, fit_clone
+from rampgame_learning.merging_env import EnvConfig
+from rampgame_learning.reward import RewardConfig
+from rampgame_learning.training import TRAINING_SEED_BASE, EpisodeResult, run_episode, write_history
+
+DEMONSTRATION_SEED_BASE = 2000
+DAGGER_SEED_BASE = 3000
+MOVES_EPISODE_DURATION = 120.0  # s of demand per episode: two to three queues at the ramp at 3400 veh/h
+MOVES_EPISODE_END_TIME = 300.0  # s: an episode ends here at the latest (a policy that blocks the ramp is cut)
+MOVES_DECISION_INTERVAL_STEPS = 25  # 0.5 s at 0.02 s: the peers decide at 1-5 Hz
+
+
+def _moves_env() -> EnvConfig:
+    return EnvConfig(duration=MOVES_EPISODE_DURATION, end_time=MOVES_EPISODE_END_TIME, actions="moves",
+                     decision_interval_steps=MOVES_DECISION_INTERVAL_STEPS, reward=RewardConfig(kind="merge"))
+
+
+@dataclass(frozen=True)
+class MovesTrainConfig:
+    """The cloning and the search (module docstring)."""
+
+    seed: int = 1
+    hidden: tuple[int, ...] = (16,)
+    penetrations: tuple[float, ...] = (0.3, 0.7, 1.0)
+    demonstration_seeds: int = 2
+    dagger_rounds: int = 2
+    sample_every: int = 5
+    generations: int = 10
+    population: int = 8
+    episode_seeds: int = 2
+    sigma: float = 0.05           # CMA-ES's initial step size, in the parameters' units
+    env: EnvConfig = field(default_factory=_moves_env)
+
+    def __post_init__(self) -> None:
+        if self.env.actions != "moves":
+            raise ValueError(f"the moves trainer needs an environment with actions='moves', got {self.env.actions!r}")
+        counts = {"demonstration_seeds": self.demonstration_seeds, "sample_every": self.sample_every,
+                  "generations": self.generations, "episode_seeds": self.episode_seeds}
+        if self.dagger_rounds < 0 or min(counts.values()) < 1 or self.population < 2:
+            raise ValueError(f"need dagger_rounds >= 0, population >= 2 and each of {sorted(counts)} >= 1, got "
+                             f"{self.dagger_rounds}, {self.population}, {counts}")
+        if not (np.isfinite(self.sigma) and self.sigma > 0):
+            raise ValueError(f"sigma must be a finite number > 0, got {self.sigma}")
+        if not self.hidden or min(self.hidden) < 1:
+            raise ValueError(f"hidden layer widths must be >= 1, got {self.hidden}")
+        if not self.penetrations or not all(0.0 < p <= 1.0 for p in self.penetrations):
+            raise ValueError(f"training penetrations must be in (0, 1], got {self.penetrations}")
+
+    def settings(self) -> dict:
+        """The settings as the provenance records them."""
+        env = self.env
+        return {"seed": self.seed, "hidden": list(self.hidden), "penetrations": list(self.penetrations),
+                "demonstration_seeds": self.demonstration_seeds, "dagger_rounds": self.dagger_rounds,
+                "sample_every": self.sample_every, "generations": self.generations, "population": self.population,
+                "episode_seeds": self.episode_seeds, "sigma": self.sigma, "demand": env.demand,
+                "duration": env.duration, "end_time": env.end_time,
+                "decision_interval_steps": env.decision_interval_steps, "reward": dataclasses.asdict(env.reward)}
+
+
+def _demonstrate(task: tuple[EnvConfig, int, PolicyNetwork | None, int]) -> tuple[np.ndarray, np.ndarray]:
+    env, seed, network, sample_every = task
+    return demonstrate(env, seed, network, sample_every)
+
+
+def _evaluate(task: tuple[EnvConfig, np.ndarray, tuple[int, ...], int, int]) -> EpisodeResult:
+    env, flat, hidden, interval, seed = task
+    return run_episode(env, PolicyNetwork.from_flat(flat, FEATURE_SIZE, hidden, actions="moves",
+                                                    decision_interval_steps=interval), seed)
+
+
+def _fit(vectors: list[np.ndarray], moves: list[np.ndarray], config: MovesTrainConfig) -> tuple[PolicyNetwork, float]:
+    from threadpoolctl import threadpool_limits
+
+    with threadpool_limits(limits=1):  # one BLAS thread: the fit's sums in one order, the same bits every time
+        return fit_clone(np.concatenate(vectors), np.concatenate(moves), config.hidden, config.seed,
+                         config.env.decision_interval_steps)
+
+
+def clone(config: MovesTrainConfig, pool: ProcessPoolExecutor, progress: Callable[[str], None] = print) \
+        -> PolicyNetwork:
+    """Steps 1-2 (module docstring): the clone, its demonstrations' counts and accuracy in its provenance."""
+    envs = [dataclasses.replace(config.env, penetration=p) for p in config.penetrations]
+    tasks = [(env, DEMONSTRATION_SEED_BASE + k, None, config.sample_every) for env in envs
+             for k in range(config.demonstration_seeds)]
+    gathered = list(pool.map(_demonstrate, tasks))
+    vectors, moves = [g[0] for g in gathered], [g[1] for g in gathered]
+    network, accuracy = _fit(vectors, moves, config)
+    rounds = [{"round": 0, "samples": int(sum(len(m) for m in moves)), "accuracy": accuracy}]
+    progress(f"cloning: {rounds[0]['samples']} demonstrations of the game, accuracy {accuracy:.3f}")
+    for r in range(1, config.dagger_rounds + 1):
+        tasks = [(env, DAGGER_SEED_BASE + r * len(envs) + i, network, config.sample_every)
+                 for i, env in enumerate(envs)]
+        gathered = list(pool.map(_demonstrate, tasks))
+        agreement = float(np.mean(np.concatenate([g[1] for g in gathered]) == np.concatenate(
+            [np.argmax(network.outputs(g[0]), axis=1) for g in gathered]))) if any(len(g[1]) for g in gathered) \
+            else 1.0
+        vectors += [g[0] for g in gathered]
+        moves += [g[1] for g in gathered]
+        network, accuracy = _fit(vectors, moves, config)
+        rounds.append({"round": r, "samples": int(sum(len(m) for m in moves)), "accuracy": accuracy,
+                       "agreement_on_its_own_states": agreement})
+        progress(f"DAgger round {r}/{config.dagger_rounds}: the clone chose the game's move in {agreement:.3f} of "
+                 f"the states it reached; refitted on {rounds[-1]['samples']}, accuracy {accuracy:.3f}")
+    counts = np.bincount(np.concatenate(moves), minlength=len(Move))
+    network.provenance.update({"method": "behaviour cloning of the game with DAgger", "rounds": rounds,
+                               "moves_demonstrated": {m.name: int(c) for m, c in zip(Move, counts)}})
+    return network
+
+
+def improve(config: MovesTrainConfig, start: PolicyNetwork, pool: ProcessPoolExecutor,
+            log_file: Path | None = None, progress: Callable[[str], None] = print) -> PolicyNetwork:
+    """Step 3 (module docstring): CMA-ES from ``start``; the search's mean, its history in the provenance."""
+    import cma
+
+    interval = config.env.decision_interval_steps
+    es = cma.CMAEvolutionStrategy(start.flat(), config.sigma, {"popsize": config.population, "seed": config.seed,
+                                                               "CMA_diagonal": True, "verbose": -9})
+    envs = [dataclasses.replace(config.env, penetration=p) for p in config.penetrations]
+    history = []
+    for generation in range(config.generations):
+        begin = time.monotonic()
+        seeds = [TRAINING_SEED_BASE + generation * config.episode_seeds + k for k in range(config.episode_seeds)]
+        candidates = [np.array(es.mean), *es.ask()]
+        episodes = [(env, seed) for env in envs for seed in seeds]
+        results = list(pool.map(_evaluate, [(env, c, config.hidden, interval, seed) for c in candidates
+                                            for env, seed in episodes]))
+        per = [results[i * len(episodes):(i + 1) * len(episodes)] for i in range(len(candidates))]
+        scores = np.array([np.mean([r.team_reward for r in rs]) for rs in per])
+        es.tell(candidates[1:], (-scores[1:]).tolist())
+        row = {"generation": generation, "seeds": " ".join(map(str, seeds)), "mean_fitness": float(scores[0]),
+               "best_fitness": float(scores[1:].max()), "population_fitness": float(scores[1:].mean()),
+               "collisions": sum(r.collisions for rs in per for r in rs), "sigma": float(es.sigma),
+               "wall_s": round(time.monotonic() - begin, 1)}
+        history.append(row)
+        progress(f"generation {generation + 1}/{config.generations}: mean {row['mean_fitness']:.2f}, best "
+                 f"{row['best_fitness']:.2f}, population {row['population_fitness']:.2f}, collisions "
+                 f"{row['collisions']}, {row['wall_s']:.0f} s")
+        if log_file is not None:
+            write_history(log_file, history)
+    return PolicyNetwork.from_flat(np.array(es.mean), FEATURE_SIZE, config.hidden,
+                                   {"method": "CMA-ES (diagonal) from the clone", "history": history},
+                                   actions="moves", decision_interval_steps=interval)
+
+
+def train_moves(config: MovesTrainConfig, jobs: int = 1, log_file: Path | None = None,
+                progress: Callable[[str], None] = print) -> tuple[PolicyNetwork, PolicyNetwork]:
+    """The clone and the improved policy, each with its provenance (settings, history)."""
+    context = multiprocessing.get_context("spawn")  # a fresh interpreter per worker: one libsumo each
+    with ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context) as pool:
+        cloned = clone(config, pool, progress)
+        improved = improve(config, cloned, pool, log_file, progress)
+    settings = config.settings()
+    cloned.provenance["settings"] = improved.provenance["settings"] = settings
+    improved.provenance["clone"] = {k: cloned.provenance[k] for k in ("method", "rounds", "moves_demonstrated")}
+    return cloned, improved
