@@ -7,7 +7,7 @@ from pathlib import Path
 from ament_flake8.main import main_with_errors
 
 REPO = Path(__file__).resolve().parents[1]
-LINTED = ("src", "tests", "benchmarks", "docs", "scripts")
+LINTED = ("src", "tests", "benchmarks", "docs", "scripts", "examples")
 
 
 def test_the_tree_passes_ament_flake8():
