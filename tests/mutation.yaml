@@ -86,3 +86,24 @@ modules:
   sumo_bridge/command_checks.py:
     tests: [test/test_command_checks.py]
     equivalent: {}
+  rampgame_cav/strategy/network.py:
+    tests: [test/test_policy_strategy.py]
+    equivalent:
+      xǁPolicyNetworkǁload__mutmut_7: numpy's np.load refuses pickles by default (allow_pickle None is falsy too)
+      xǁPolicyNetworkǁload__mutmut_9: numpy's np.load refuses pickles by default
+      xǁPolicyNetworkǁload__mutmut_16: a missing format read as "None" is no more the format than ""
+      xǁPolicyNetworkǁload__mutmut_18: a missing format read as "None" is no more the format than ""
+      xǁPolicyNetworkǁload__mutmut_21: a missing format read as "XXXX" is no more the format than ""
+      xǁPolicyNetworkǁload__mutmut_86: numpy has no dtype kind X, so "XXiuXX" admits the same kinds as "iu"
+  rampgame_learning/cloning.py:
+    tests: [test/test_cloning.py]
+    equivalent:
+      x_fit_clone__mutmut_1: one epoch more of the fit's budget (a setting) changes its weights, not what it is
+      x_fit_clone__mutmut_34: the one move demonstrated at logit 1 instead of 0 is still the only one above the absent
+      x_fit_clone__mutmut_55: Adam is MLPClassifier's default solver
+      x_fit_clone__mutmut_65: the fit raises no warning but the convergence one, so ignoring all of them is the same
+      x_fit_clone__mutmut_115: scikit-learn's coefficients are float64 arrays already
+      x_fit_clone__mutmut_117: scikit-learn's coefficients are float64 arrays already
+      x_fit_clone__mutmut_120: scikit-learn's intercepts are float64 arrays already
+      x_fit_clone__mutmut_122: scikit-learn's intercepts are float64 arrays already
+      xǁDemonstrationsǁarrays__mutmut_10: numpy reads any negative size in reshape as the one to infer

@@ -267,3 +267,57 @@ def test_the_registry_makes_a_moves_policy_a_moves_strategy_that_chooses_its_lar
         PolicyStrategy(CONFIG, _moves_network([0.0] * 5))
     with pytest.raises(ValueError, match="needs a 'moves' policy"):
         NetworkChooser(_network(0.0, 1.0))
+
+
+def test_a_network_of_two_hidden_layers_by_hand():
+    w0, w1, w2 = np.array([[1.0, -2.0]]), np.array([[0.5, 1.0], [2.0, 0.0]]), np.array([[1.0, 3.0], [-1.0, 0.5]])
+    b0, b1, b2 = np.array([0.1, 0.2]), np.array([-0.3, 0.4]), np.array([0.7, -0.6])
+    network = PolicyNetwork((w0, w1, w2), (b0, b1, b2))
+    h0 = np.tanh(np.array([0.4]) @ w0 + b0)
+    h1 = np.tanh(h0 @ w1 + b1)
+    assert network.outputs(np.array([0.4])) == pytest.approx(h1 @ w2 + b2)
+    assert network.hidden == (2, 2) and network.observation_size == 1
+
+
+def test_the_layers_must_chain_and_the_interval_be_an_integer():
+    with pytest.raises(ValueError, match="^a policy needs as many weight matrices as bias vectors, at least one$"):
+        PolicyNetwork((np.zeros((3, 2)),), ())
+    with pytest.raises(ValueError, match="^a policy needs as many weight matrices as bias vectors"):
+        PolicyNetwork((), ())
+    with pytest.raises(ValueError, match=r"layer 0: the weights must be a matrix, got shape \(3,\)"):
+        PolicyNetwork((np.zeros(3),), (np.zeros(2),))
+    for interval in (2.5, True, "3"):
+        with pytest.raises(ValueError, match="must be an integer >= 1"):
+            _moves_network([0.0] * 5, interval=interval)
+
+
+def test_a_moves_network_round_trips_through_its_flat_parameters():
+    flat = np.arange(PolicyNetwork.parameter_count(4, (3,), "moves"), dtype=np.float64)
+    network = PolicyNetwork.from_flat(flat, 4, (3,), actions="moves", decision_interval_steps=9)
+    assert network.actions == "moves" and network.decision_interval_steps == 9
+    assert network.weights[-1].shape == (3, len(Move)) and np.array_equal(network.flat(), flat)
+
+
+def test_a_file_is_named_in_every_refusal_and_its_arrays_read_as_floats(tmp_path):
+    missing_format = _archive(tmp_path / "a.npz", w0=np.zeros((3, 2)), b0=np.zeros(2))
+    with pytest.raises(ValueError, match=f"{missing_format!r} is not a rampgame-policy-v1 file .*'missing'"):
+        PolicyNetwork.load(missing_format)
+    foreign = _archive(tmp_path / "f.npz", format=np.array("other-format-v9"), w0=np.zeros((3, 2)), b0=np.zeros(2))
+    with pytest.raises(ValueError, match="its 'format' entry is 'other-format-v9'"):
+        PolicyNetwork.load(foreign)
+    malformed = _archive(tmp_path / "b.npz", format=np.array(POLICY_FORMAT), w0=np.zeros((3, 2)))
+    with pytest.raises(ValueError, match=f"{malformed!r} is malformed"):
+        PolicyNetwork.load(malformed)
+    unchained = _archive(tmp_path / "c.npz", format=np.array(POLICY_FORMAT), w0=np.zeros((3, 2)), b0=np.zeros(3))
+    with pytest.raises(ValueError, match=f"{unchained!r} is malformed"):
+        PolicyNetwork.load(unchained)
+    with pytest.raises(ValueError, match=f"{str(tmp_path / 'none.npz')!r} does not exist"):
+        PolicyNetwork.load(tmp_path / "none.npz")
+    (tmp_path / "text.npz").write_text("hello")
+    with pytest.raises(ValueError, match=f"{str(tmp_path / 'text.npz')!r} is not a numpy"):
+        PolicyNetwork.load(tmp_path / "text.npz")
+    integers = _archive(tmp_path / "d.npz", format=np.array(POLICY_FORMAT), w0=np.ones((3, 2), dtype=np.int64),
+                        b0=np.zeros(2, dtype=np.int32), provenance=np.array("[1, 2]"))
+    loaded = PolicyNetwork.load(integers)
+    assert all(a.dtype == np.float64 for a in (*loaded.weights, *loaded.biases))
+    assert loaded.provenance == {}  # a provenance that is not a JSON object is dropped

@@ -10,6 +10,7 @@ from rampgame_cav.sandbox import Vehicle, World
 from rampgame_cav.strategy import LANE_RAMP, Decision, EgoState, Geometry, Observation, Origin, Role, StrategyConfig
 from rampgame_cav.strategy.features import FEATURE_SIZE
 from rampgame_cav.strategy.model import Move
+from rampgame_cav.strategy.moves import MovesStrategy
 from rampgame_learning.cloning import ABSENT_LOGIT, Demonstrations, Demonstrator, fit_clone, move_of
 
 GEOMETRY = Geometry()
@@ -50,8 +51,8 @@ def test_the_demonstrator_drives_as_the_game_and_writes_its_moves_down():
         shown.advance()
         assert [(v.lane, v.s, v.speed) for v in shown.vehicles] == [(v.lane, v.s, v.speed) for v in game.vehicles]
     vectors, moves = sink.arrays()
-    assert vectors.shape == (len(moves), FEATURE_SIZE)
-    assert 0 < len(moves) <= 400 // 5 + 1  # sampled steps only, and only where merges happen
+    assert vectors.shape == (len(moves), FEATURE_SIZE) and vectors.dtype == np.float64 and moves.dtype == np.int64
+    assert 10 < len(moves) <= 400 // 5  # every 5th step, only where merges happen (not after the merge)
     assert moves[0] == Move.YIELD and Move.MERGE not in moves[:3]  # the game's first answer: follow main.1
     assert game.by_id("ramp.1").merged_at is not None and Move.YIELD in moves
 
@@ -62,8 +63,19 @@ def test_a_demonstrator_with_a_chooser_drives_by_it_and_the_game_labels():
     world.advance()
     assert world.games[0][2].role == Role.LEADER  # the chooser's move was made
     assert always_lead.sink.moves[0] == Move.YIELD  # the game's label for that state
-    with pytest.raises(ValueError, match="sample_every"):
-        Demonstrator(sample_every=0)
+    for bad in (0, 2.5, True):
+        with pytest.raises(ValueError, match="sample_every must be an integer >= 1"):
+            Demonstrator(sample_every=bad)
+    assert Demonstrator(interval_steps=7).interval_steps == 7
+    assert Demonstrator().interval_steps == MovesStrategy().interval_steps
+    assert Demonstrator().sample_every == 5  # every 5th step (0.1 s), as docs/learning.md says
+
+
+def test_demonstrations_read_as_float_vectors_and_integer_moves_even_when_there_are_none():
+    vectors, moves = Demonstrations([], []).arrays()
+    assert vectors.shape == (0, FEATURE_SIZE) and moves.shape == (0,) and moves.dtype == np.int64
+    vectors, moves = Demonstrations([np.arange(FEATURE_SIZE)], [True]).arrays()
+    assert vectors.dtype == np.float64 and moves.dtype == np.int64 and moves.tolist() == [1]
 
 
 def _separable(classes: tuple[int, ...], n: int = 300, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
@@ -74,24 +86,25 @@ def _separable(classes: tuple[int, ...], n: int = 300, seed: int = 0) -> tuple[n
     return vectors, np.array(classes)[band]
 
 
-@pytest.mark.parametrize("classes", [(0, 1, 4), (1, 3)])
-def test_the_clone_is_the_classifier_as_a_moves_network(classes):
+@pytest.mark.parametrize("classes, hidden", [((0, 1, 4), (8,)), ((1, 3), (8,)), ((0, 2, 3), (8, 6))])
+def test_the_clone_is_the_classifier_as_a_moves_network(classes, hidden):
     vectors, moves = _separable(classes)
-    network, accuracy = fit_clone(vectors, moves, (8,), seed=3, decision_interval_steps=25, max_iter=500)
-    assert network.actions == "moves" and network.decision_interval_steps == 25 and network.hidden == (8,)
+    network, accuracy = fit_clone(vectors, moves, hidden, seed=3, decision_interval_steps=25, max_iter=500)
+    assert network.actions == "moves" and network.decision_interval_steps == 25 and network.hidden == hidden
     chosen = np.argmax(network.outputs(vectors), axis=1)
     assert accuracy > 0.9 and np.mean(chosen == moves) == pytest.approx(accuracy)
     assert set(chosen) <= set(classes)  # a move never shown is never chosen
     absent = [m for m in range(len(Move)) if m not in classes]
     assert all(network.biases[-1][m] == ABSENT_LOGIT and not network.weights[-1][:, m].any() for m in absent)
-    again, _ = fit_clone(vectors, moves, (8,), seed=3, decision_interval_steps=25, max_iter=500)
+    again, _ = fit_clone(vectors, moves, hidden, seed=3, decision_interval_steps=25, max_iter=500)
     assert np.array_equal(again.flat(), network.flat())
 
 
 def test_a_clone_of_one_move_makes_it_everywhere_and_no_demonstration_is_an_error():
     vectors, _ = _separable((0,), n=20)
-    network, accuracy = fit_clone(vectors, np.full(20, int(Move.MERGE)), (4,), seed=1, decision_interval_steps=10)
-    assert accuracy == 1.0 and network.decision_interval_steps == 10
+    network, accuracy = fit_clone(vectors, np.full(20, int(Move.MERGE)), (4, 3), seed=1, decision_interval_steps=10)
+    assert accuracy == 1.0 and network.decision_interval_steps == 10 and network.hidden == (4, 3)
     assert np.all(np.argmax(network.outputs(vectors), axis=1) == Move.MERGE)
-    with pytest.raises(ValueError, match="no demonstrations"):
+    assert all(network.biases[-1][m] == ABSENT_LOGIT for m in range(len(Move)) if m != Move.MERGE)
+    with pytest.raises(ValueError, match=r"^no demonstrations to clone \(no CAV was where merges happen"):
         fit_clone(np.zeros((0, FEATURE_SIZE)), np.zeros(0, np.int64), (4,), 1, 25)

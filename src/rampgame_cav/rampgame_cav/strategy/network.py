@@ -51,7 +51,9 @@ class PolicyNetwork:
                              f"{interval!r}")
         if not self.weights or len(self.weights) != len(self.biases):
             raise ValueError("a policy needs as many weight matrices as bias vectors, at least one")
-        inputs = self.weights[0].shape[0] if self.weights[0].ndim == 2 else -1
+        if self.weights[0].ndim != 2:
+            raise ValueError(f"layer 0: the weights must be a matrix, got shape {self.weights[0].shape}")
+        inputs = self.weights[0].shape[0]
         for i, (w, b) in enumerate(zip(self.weights, self.biases)):
             if w.ndim != 2 or b.shape != (w.shape[1],) or w.shape[0] != inputs:
                 raise ValueError(f"layer {i}: weights {w.shape} and bias {b.shape} do not chain "
