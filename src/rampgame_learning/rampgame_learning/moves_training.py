@@ -126,9 +126,7 @@ def clone(config: MovesTrainConfig, pool: ProcessPoolExecutor, progress: Callabl
         tasks = [(env, DAGGER_SEED_BASE + r * len(envs) + i, network, config.sample_every)
                  for i, env in enumerate(envs)]
         gathered = list(pool.map(_demonstrate, tasks))
-        agreement = float(np.mean(np.concatenate([g[1] for g in gathered]) == np.concatenate(
-            [np.argmax(network.outputs(g[0]), axis=1) for g in gathered]))) if any(len(g[1]) for g in gathered) \
-            else 1.0
+        agreement = _agreement(network, gathered)
         vectors += [g[0] for g in gathered]
         moves += [g[1] for g in gathered]
         network, accuracy = _fit(vectors, moves, config)
@@ -140,6 +138,12 @@ def clone(config: MovesTrainConfig, pool: ProcessPoolExecutor, progress: Callabl
     network.provenance.update({"method": "behaviour cloning of the game with DAgger", "rounds": rounds,
                                "moves_demonstrated": {m.name: int(c) for m, c in zip(Move, counts)}})
     return network
+
+
+def _agreement(network: PolicyNetwork, gathered: list[tuple[np.ndarray, np.ndarray]]) -> float:
+    """The share of the gathered states in which the network would choose the game's move (1 when none)."""
+    vectors, moves = np.concatenate([g[0] for g in gathered]), np.concatenate([g[1] for g in gathered])
+    return float(np.mean(np.argmax(network.outputs(vectors), axis=1) == moves)) if len(moves) else 1.0
 
 
 def improve(config: MovesTrainConfig, start: PolicyNetwork, pool: ProcessPoolExecutor,
