@@ -27,7 +27,7 @@ from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.conflict import is_unmerged_ramp, plays_merging_games
 from rampgame_cav.strategy.features import FEATURE_SIZE
 from rampgame_cav.strategy.game_theory import GameTheoryStrategy
-from rampgame_cav.strategy.model import Decision, Move, Observation
+from rampgame_cav.strategy.model import Decision, Move, Observation, check_count
 from rampgame_cav.strategy.moves import MoveChooser, MovesStrategy, NetworkChooser
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_learning.merging_env import EnvConfig
@@ -74,8 +74,7 @@ class Demonstrator(MovesStrategy):
     def __init__(self, config: StrategyConfig | None = None, choose: MoveChooser | None = None,
                  interval_steps: int = 25, sink: Demonstrations | None = None, sample_every: int = 5) -> None:
         super().__init__(config, choose, interval_steps)
-        if isinstance(sample_every, bool) or not isinstance(sample_every, int) or sample_every < 1:
-            raise ValueError(f"sample_every must be an integer >= 1, got {sample_every!r}")
+        check_count("sample_every", sample_every)
         self.teacher = GameTheoryStrategy(self.config)
         self.sink = sink if sink is not None else Demonstrations([], [])
         self.sample_every = sample_every

@@ -33,6 +33,7 @@ from rampgame_cav.runtime import AgentStep
 from rampgame_cav.strategy import Decision, Observation, StrategyConfig
 from rampgame_cav.strategy.batch import detections_of, ego_of
 from rampgame_cav.strategy.features import FEATURE_SIZE
+from rampgame_cav.strategy.model import check_count
 from rampgame_cav.strategy.moves import Move, MovesStrategy
 from rampgame_cav.strategy.policy import Perception, PolicyStrategy
 from rampgame_fuel import FuelModel
@@ -62,9 +63,7 @@ class EnvConfig:
     def __post_init__(self) -> None:
         if self.actions not in ACTION_KINDS:
             raise ValueError(f"actions must be one of {ACTION_KINDS}, got {self.actions!r}")
-        if isinstance(self.decision_interval_steps, bool) or not isinstance(self.decision_interval_steps, int) \
-                or self.decision_interval_steps < 1:
-            raise ValueError(f"decision_interval_steps must be an integer >= 1, got {self.decision_interval_steps!r}")
+        check_count("decision_interval_steps", self.decision_interval_steps)
 
     def scenario_for(self, seed: int) -> ScenarioConfig:
         """The scenario of the episode with ``seed`` (checked as every run's)."""

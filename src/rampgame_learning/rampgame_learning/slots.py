@@ -20,6 +20,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from rampgame_cav.strategy.model import check_count
 from rampgame_learning.merging_env import MergingEnv
 
 DEFAULT_SLOTS = 64  # above the CAVs seen at once on the calibrated road at 3400 veh/h and 100 % CAVs
@@ -32,8 +33,7 @@ class SlotEnv(ParallelEnv):
     render_mode = None  # nothing to render (the vector wrappers read it)
 
     def __init__(self, env: MergingEnv, slots: int = DEFAULT_SLOTS) -> None:
-        if isinstance(slots, bool) or not isinstance(slots, int) or slots < 1:
-            raise ValueError(f"slots must be an integer >= 1, got {slots!r}")
+        check_count("slots", slots)
         self.env = env
         self.possible_agents = [f"cav_{k}" for k in range(slots)]
         self.agents: list[str] = []

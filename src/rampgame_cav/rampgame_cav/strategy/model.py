@@ -29,6 +29,12 @@ def _not_finite(owner: str, **values: float) -> ValueError:
 _isfinite = math.isfinite
 
 
+def check_count(name: str, value: object) -> None:
+    """``ValueError`` naming ``name`` unless ``value`` is an integer >= 1 (a bool is not one)."""
+    if isinstance(value, bool) or not isinstance(value, int) or value < 1:
+        raise ValueError(f"{name} must be an integer >= 1, got {value!r}")
+
+
 @dataclass(slots=True)
 class EgoState:
     """The ego vehicle's own state (its odometry)."""

@@ -33,7 +33,7 @@ from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.conflict import is_unmerged_ramp
 from rampgame_cav.strategy.consensus import clamp_acceleration
 from rampgame_cav.strategy.game_theory import responses_to_invitations
-from rampgame_cav.strategy.model import Decision, Move, Observation, OutgoingV2V
+from rampgame_cav.strategy.model import Decision, Move, Observation, OutgoingV2V, check_count
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.players import PlayerKind
 from rampgame_cav.strategy.policy import Perception, PolicyStrategy
@@ -70,8 +70,7 @@ class MovesStrategy(PolicyStrategy):
     def __init__(self, config: StrategyConfig | None = None, choose: MoveChooser | None = None,
                  interval_steps: int = 25) -> None:
         super().__init__(config)
-        if isinstance(interval_steps, bool) or not isinstance(interval_steps, int) or interval_steps < 1:
-            raise ValueError(f"interval_steps must be an integer >= 1, got {interval_steps!r}")
+        check_count("interval_steps", interval_steps)
         self.choose, self.interval_steps = choose, interval_steps
         self._move: tuple[Move, int] | None = None  # the move held and the step it was chosen at
 
