@@ -107,3 +107,8 @@ modules:
       x_fit_clone__mutmut_120: scikit-learn's intercepts are float64 arrays already
       x_fit_clone__mutmut_122: scikit-learn's intercepts are float64 arrays already
       xǁDemonstrationsǁarrays__mutmut_10: numpy reads any negative size in reshape as the one to infer
+  rampgame_learning/checkpoint.py:
+    tests: [test/test_checkpoint.py]
+    equivalent:
+      xǁCheckpointǁsave__mutmut_10: the temporary file may have any name beside the checkpoint, since it is renamed onto it
+      xǁCheckpointǁsave__mutmut_11: the temporary file may have any name beside the checkpoint, since it is renamed onto it

@@ -287,13 +287,14 @@ def test_the_demonstrator_in_direct_mode_gives_the_games_run_metric_for_metric(t
     assert len(moves) > 100 and set(np.unique(moves)) >= {Move.YIELD, Move.LEAD, Move.MERGE}
 
 
-def test_training_the_moves_is_reproducible_with_any_jobs_and_writes_the_clone_beside_the_policy(tmp_path):
+def test_training_the_moves_is_reproducible_with_any_jobs_and_resumed_and_writes_the_clone_beside_it(tmp_path):
     tiny = ["train", "--actions", "moves", "--penetrations", "0.7", "--demonstration-seeds", "1", "--dagger-rounds",
-            "1", "--generations", "1", "--population", "2", "--episode-seeds", "1", "--duration", "20",
-            "--end-time", "40", "--hidden", "4"]
-    for jobs in ("1", "2"):
-        result = _cli(*tiny, "--jobs", jobs, "--out", str(tmp_path / jobs / "m.npz"))
+            "1", "--population", "2", "--episode-seeds", "1", "--duration", "20", "--end-time", "40", "--hidden", "4"]
+    # "1": one generation, then continued from its checkpoint to two; "2": two at once, with two jobs
+    for jobs, generations in (("1", "1"), ("1", "2"), ("2", "2")):
+        result = _cli(*tiny, "--generations", generations, "--jobs", jobs, "--out", str(tmp_path / jobs / "m.npz"))
         assert result.returncode == 0, result.stderr
+        assert ("resumed from" in result.stdout) == ((jobs, generations) == ("1", "2"))
     one, two = (PolicyNetwork.load(tmp_path / jobs / "m.npz") for jobs in ("1", "2"))
     clone_one, clone_two = (PolicyNetwork.load(tmp_path / jobs / "m_clone.npz") for jobs in ("1", "2"))
     assert np.array_equal(one.flat(), two.flat()) and np.array_equal(clone_one.flat(), clone_two.flat())
@@ -302,7 +303,9 @@ def test_training_the_moves_is_reproducible_with_any_jobs_and_writes_the_clone_b
     assert one.provenance["command"].startswith("rampgame train --actions moves") and "--sigma 0.05" in \
         one.provenance["command"]
     assert [r["round"] for r in one.provenance["clone"]["rounds"]] == [0, 1]
-    assert len(one.provenance["history"]) == 1 and (tmp_path / "1" / "m.csv").exists()
+    assert len(one.provenance["history"]) == 2 and len((tmp_path / "1" / "m.csv").read_text().splitlines()) == 3
+    other = _cli(*tiny, "--generations", "2", "--sigma", "0.1", "--out", str(tmp_path / "1" / "m.npz"))
+    assert other.returncode == 2 and "other settings (sigma: 0.05 there, 0.1 here)" in other.stderr
     run = _cli("run", "--demand", "3400", "--penetration", "0.7", "--duration", "10", "--mode", "direct",
                "--strategy", f"policy:{tmp_path / '1' / 'm_clone.npz'}", "--out", str(tmp_path / "run"))
     assert run.returncode == 0, run.stderr

@@ -81,7 +81,8 @@ def _train_moves(args: argparse.Namespace, scenario: ScenarioConfig,
     _check_scenarios(env, config.penetrations, args.seed)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     clone_path = args.out.with_name(args.out.stem + "_clone.npz")
-    cloned, improved = train_moves(config, args.jobs, args.out.with_suffix(".csv"))
+    history, checkpoint = args.out.with_suffix(".csv"), args.out.with_suffix(".checkpoint.pkl")
+    cloned, improved = train_moves(config, args.jobs, history, checkpoint_file=checkpoint)
     command = (f"rampgame train --actions moves --out {args.out} --seed {args.seed} --hidden "
                f"{','.join(map(str, config.hidden))} --demand {args.demand:g} --penetrations "
                f"{','.join(f'{p:g}' for p in config.penetrations)} --duration {duration:g} --end-time {end_time:g} "
@@ -91,7 +92,8 @@ def _train_moves(args: argparse.Namespace, scenario: ScenarioConfig,
                f"--sigma {config.sigma:g}")
     cloned.provenance["command"] = command + " (this file: the clone, before CMA-ES)"
     cloned.save(clone_path)
-    return improved, command, f"the clone before CMA-ES: {clone_path}; history: {args.out.with_suffix('.csv')}"
+    return improved, command, (f"the clone before CMA-ES: {clone_path}; history: {history}; "
+                               f"state to resume or continue from: {checkpoint}")
 
 
 MOVES_ONLY = ("decision_interval_steps", "demonstration_seeds", "dagger_rounds", "episode_seeds", "sigma")
@@ -133,7 +135,9 @@ def add_train(sub) -> None:
                            "the cross-entropy method over the continuous action, or (--actions moves) cloning of "
                            "the game then CMA-ES over the game's moves (docs/learning.md)")
     learn.add_argument("--out", type=Path, required=True, help="the policy file to write (.npz; the per-generation "
-                       "history beside it as .csv; with --actions moves the clone as STEM_clone.npz)")
+                       "history beside it as .csv; with --actions moves the clone as STEM_clone.npz and the "
+                       "training's state after each stage as STEM.checkpoint.pkl: a rerun with the same settings "
+                       "resumes from it, one with more --generations continues the search)")
     learn.add_argument("--actions", choices=("continuous", "moves"), default="continuous",
                        help="what the policy chooses (default continuous: [acceleration, merge request])")
     learn.add_argument("--seed", type=int, default=c.seed, help=f"the training's seed (default {c.seed})")

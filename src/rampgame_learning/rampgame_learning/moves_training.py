@@ -15,7 +15,8 @@
 
 Seeds: demonstrations from ``DEMONSTRATION_SEED_BASE``, DAgger's runs from ``DAGGER_SEED_BASE``, generation g's
 episodes from ``TRAINING_SEED_BASE + g * episode_seeds``: never an evaluation seed (1-5). The same settings and
-``seed`` give the same two policies bit for bit, with any number of jobs (one BLAS thread for the fit).
+``seed`` give the same two policies bit for bit, with any number of jobs (one BLAS thread for the fit), and
+when stopped and resumed from the checkpoint kept after each stage (:mod:`rampgame_learning.checkpoint`).
 """
 
 from __future__ import annotations
@@ -33,6 +34,7 @@ import numpy as np
 from rampgame_cav.strategy.features import FEATURE_SIZE
 from rampgame_cav.strategy.model import Move
 from rampgame_cav.strategy.network import PolicyNetwork
+from rampgame_learning.checkpoint import Checkpoint
 from rampgame_learning.cloning import demonstrate, fit_clone
 from rampgame_learning.merging_env import EnvConfig
 from rampgame_learning.reward import RewardConfig
@@ -147,16 +149,22 @@ def _agreement(network: PolicyNetwork, gathered: list[tuple[np.ndarray, np.ndarr
 
 
 def improve(config: MovesTrainConfig, start: PolicyNetwork, pool: ProcessPoolExecutor,
-            log_file: Path | None = None, progress: Callable[[str], None] = print) -> PolicyNetwork:
-    """Step 3 (module docstring): CMA-ES from ``start``; the search's mean, its history in the provenance."""
+            log_file: Path | None = None, progress: Callable[[str], None] = print,
+            checkpoint: Checkpoint | None = None, resumed: dict | None = None) -> PolicyNetwork:
+    """Step 3 (module docstring): CMA-ES from ``start``; the search's mean, its history in the provenance. With a
+    ``checkpoint``, the search is saved after each generation; ``resumed`` (its state) continues a saved one."""
     import cma
 
     interval = config.env.decision_interval_steps
-    es = cma.CMAEvolutionStrategy(start.flat(), config.sigma, {"popsize": config.population, "seed": config.seed,
-                                                               "CMA_diagonal": True, "verbose": -9})
+    if resumed is not None and "search" in resumed:
+        # the search draws its candidates with numpy's global RandomState's randn: pickled with it, that state too
+        es, history = resumed["search"], list(resumed["history"])
+    else:
+        es = cma.CMAEvolutionStrategy(start.flat(), config.sigma, {"popsize": config.population, "seed": config.seed,
+                                                                   "CMA_diagonal": True, "verbose": -9})
+        history = []
     envs = [dataclasses.replace(config.env, penetration=p) for p in config.penetrations]
-    history = []
-    for generation in range(config.generations):
+    for generation in range(len(history), config.generations):
         begin = time.monotonic()
         seeds = [TRAINING_SEED_BASE + generation * config.episode_seeds + k for k in range(config.episode_seeds)]
         candidates = [np.array(es.mean), *es.ask()]
@@ -176,18 +184,37 @@ def improve(config: MovesTrainConfig, start: PolicyNetwork, pool: ProcessPoolExe
                  f"{row['collisions']}, {row['wall_s']:.0f} s")
         if log_file is not None:
             write_history(log_file, history)
+        if checkpoint is not None:
+            checkpoint.save(clone=start, search=es, history=history)
     return PolicyNetwork.from_flat(np.array(es.mean), FEATURE_SIZE, config.hidden,
                                    {"method": "CMA-ES (diagonal) from the clone", "history": history},
                                    actions="moves", decision_interval_steps=interval)
 
 
+def checkpoint_settings(config: MovesTrainConfig) -> dict:
+    """What a checkpoint of this training must match: its settings and the scenario and strategy it trains on."""
+    return {**config.settings(), "scenario": dataclasses.asdict(config.env.scenario),
+            "strategy": dataclasses.asdict(config.env.strategy)}
+
+
 def train_moves(config: MovesTrainConfig, jobs: int = 1, log_file: Path | None = None,
-                progress: Callable[[str], None] = print) -> tuple[PolicyNetwork, PolicyNetwork]:
-    """The clone and the improved policy, each with its provenance (settings, history)."""
+                progress: Callable[[str], None] = print, checkpoint_file: Path | None = None
+                ) -> tuple[PolicyNetwork, PolicyNetwork]:
+    """The clone and the improved policy, each with its provenance (settings, history). With ``checkpoint_file``,
+    the state after each stage is kept there and a saved state is resumed (:mod:`rampgame_learning.checkpoint`)."""
+    checkpoint = None if checkpoint_file is None else Checkpoint(checkpoint_file, checkpoint_settings(config))
+    resumed = None if checkpoint is None else checkpoint.load()
     context = multiprocessing.get_context("spawn")  # a fresh interpreter per worker: one libsumo each
     with ProcessPoolExecutor(max_workers=max(1, jobs), mp_context=context) as pool:
-        cloned = clone(config, pool, progress)
-        improved = improve(config, cloned, pool, log_file, progress)
+        if resumed is None:
+            cloned = clone(config, pool, progress)
+            if checkpoint is not None:
+                checkpoint.save(clone=cloned)
+        else:
+            cloned = resumed["clone"]
+            progress(f"resumed from {checkpoint_file}: the clone and {len(resumed.get('history', []))} "
+                     f"generation(s) of CMA-ES done")
+        improved = improve(config, cloned, pool, log_file, progress, checkpoint, resumed)
     settings = config.settings()
     cloned.provenance["settings"] = improved.provenance["settings"] = settings
     improved.provenance["clone"] = {k: cloned.provenance[k] for k in ("method", "rounds", "moves_demonstrated")}
