@@ -31,5 +31,6 @@
       zone_end_margin: 2.0
       comfortable_decel: 3.0
       zone_end_liveness: true
+      zone_end_standoff: true
       identification_timeout_steps: 5
       cooperative_info_max_age_steps: 10

@@ -10,7 +10,8 @@ from __future__ import annotations
 import pytest
 
 from rampgame_cav.strategy import LANE_RAMP, Detection, EgoState, Geometry, Origin, StrategyConfig
-from rampgame_cav.strategy.conflict import find_conflicts, is_game_pair, is_potential_conflict, plays_merging_games
+from rampgame_cav.strategy.conflict import (find_conflicts, is_game_pair, is_potential_conflict, plays_merging_games,
+                                            stands_at_zone_end)
 from rampgame_cav.strategy.lanes import (fits_behind, is_clear_of_entry, is_lane_change_safe, leader_ahead_of,
                                          neighbours, time_to_collision)
 
@@ -170,3 +171,17 @@ def test_the_road_entry_must_be_an_acceptable_follower_behind_the_ego():
     # at 20 m/s there is no closing speed: the 10 m gap alone
     fast = EgoState("ego", Origin.MAINLINE, 0, -200.0, 20.0, 0.0, 4.0)
     assert is_clear_of_entry(CFG, fast, -214.0) and not is_clear_of_entry(CFG, fast, -213.9)
+
+
+@pytest.mark.parametrize("lane, s, speed, standing", [
+    (LANE_RAMP, 87.0, 0.0, True),      # halted at the zone-end stop: 89 m zone, 2 m margin
+    (LANE_RAMP, 82.0, 0.09, True),     # the stop point minus min_gap (5 m), below the 0.1 m/s halting speed
+    (LANE_RAMP, 81.99, 0.0, False),    # the next one of a queue: further back
+    (LANE_RAMP, 87.0, 0.1, False),     # still rolling
+    (LANE_RAMP, 89.0, 0.0, False),     # the zone's end reached: merged or beyond, not unmerged
+    (0, 87.0, 0.0, False),             # lane 0 does not wait to merge
+])
+def test_a_vehicle_stands_at_the_zone_end_when_it_halts_within_min_gap_of_the_zone_end_stop(lane, s, speed, standing):
+    geometry = Geometry()
+    assert geometry.merge_zone_length - StrategyConfig().zone_end_margin == 87.0
+    assert stands_at_zone_end(StrategyConfig(), lane, s, speed, geometry) is standing

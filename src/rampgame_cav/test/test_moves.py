@@ -50,11 +50,11 @@ def test_yielding_or_leading_takes_that_role_of_the_games_pair_against_the_neare
 
 
 def test_a_ramp_cav_merges_only_when_it_asks_and_otherwise_stops_before_the_zone_end():
-    def alone(move: Move) -> World:
+    def alone(move: Move, config: StrategyConfig = StrategyConfig()) -> World:
         return World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -20.0, 15.0, True,
-                              strategy=MovesStrategy(choose=_always(move)))], geometry=ONE_LANE)
+                              strategy=MovesStrategy(config, choose=_always(move)))], geometry=ONE_LANE)
 
-    merging, following = alone(Move.MERGE), alone(Move.FOLLOW)
+    merging, following = alone(Move.MERGE), alone(Move.FOLLOW, StrategyConfig(zone_end_standoff=False))
     merging.run(12.0)
     following.run(20.0)
     ramp = merging.by_id("ramp.1")
@@ -65,6 +65,24 @@ def test_a_ramp_cav_merges_only_when_it_asks_and_otherwise_stops_before_the_zone
         assert paired.by_id("ramp.1").merged_at == ramp.merged_at
     stays = following.by_id("ramp.1")
     assert stays.lane == LANE_RAMP and stays.speed == 0.0 and stays.s <= ONE_LANE.merge_zone_length
+
+
+def test_a_ramp_cav_halting_at_the_zone_end_makes_the_games_decision_until_it_merges():
+    """A stand-off: ``FOLLOW`` brakes the lone ramp CAV to a halt 2 m short of the end of the zone, where its
+    observation repeats; the game's decision there merges it into the empty lane at once."""
+    def alone(standoff: bool) -> World:
+        return World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -20.0, 15.0, True, strategy=MovesStrategy(
+            StrategyConfig(zone_end_standoff=standoff), choose=_always(Move.FOLLOW)))], geometry=ONE_LANE)
+
+    decided, held = alone(True), alone(False)
+    decided.run(20.0)
+    held.run(20.0)
+    stopped = held.by_id("ramp.1")
+    assert stopped.lane == LANE_RAMP and stopped.speed == 0.0
+    zone_end_stop = ONE_LANE.merge_zone_length - StrategyConfig().zone_end_margin
+    assert zone_end_stop - StrategyConfig().min_gap <= stopped.s <= zone_end_stop + 0.01  # where a stand-off is
+    ramp = decided.by_id("ramp.1")
+    assert ramp.lane == 0 and ramp.merged_at <= ONE_LANE.merge_zone_length
 
 
 def test_moving_left_is_module_2s_lane_change_and_following_keeps_the_lane():
@@ -95,3 +113,20 @@ def test_the_move_is_chosen_every_interval_and_held_in_between():
     with pytest.raises(ValueError, match="has no chooser"):
         world.vehicles[0].strategy = MovesStrategy()
         world.advance()
+
+
+def test_a_lane_0_cav_beside_a_ramp_cav_halting_at_the_zone_end_makes_the_games_decision():
+    """The other side of a stand-off: a game CAV halts at the end of the zone, a lane-0 moves CAV 9 m behind its
+    front would ``YIELD`` to it, stopping in a queue that waits for the merge it blocks; by the ramp CAV's V2V
+    state it makes the game's decision instead, drives past, and the ramp CAV merges behind it."""
+    def world(strategy=None) -> World:
+        return World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, 87.0, 0.0, True),
+                      Vehicle("main.1", Origin.MAINLINE, 0, 78.0, 6.0, True, strategy=strategy)], geometry=ONE_LANE)
+
+    game, decided = world(), world(MovesStrategy(choose=_always(Move.YIELD)))
+    held = world(MovesStrategy(StrategyConfig(zone_end_standoff=False), choose=_always(Move.YIELD)))
+    for w in (game, decided, held):
+        w.run(10.0)
+    assert held.by_id("main.1").s < 87.0 and held.by_id("ramp.1").lane == LANE_RAMP
+    for w in (game, decided):
+        assert w.by_id("main.1").s > 100.0 and w.by_id("ramp.1").lane == 0

@@ -60,6 +60,8 @@ class StrategyConfig:
     comfortable_decel: float = 3.0       # m/s^2, braking for the end of the zone starts at this level
     zone_end_liveness: bool = True       # no signal to a vehicle the ego yields to; a committing ego's follower
     #                                      falls in behind it pulling away, not behind a standstill (algorithm.md #21)
+    zone_end_standoff: bool = True       # moves strategy: a stand-off at the end of the zone is decided by the
+    #                                      game, not the policy's move (algorithm.md #22)
     # V2V (player identification and the cooperative game)
     identification_timeout_steps: int = 5  # silence for this many steps after an invitation: legacy
     cooperative_info_max_age_steps: int = 10  # shared costs older than this are not used

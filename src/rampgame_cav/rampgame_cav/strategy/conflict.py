@@ -14,6 +14,8 @@ from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.model import Detection, EgoState, Geometry
 from rampgame_wire.enums import LANE_RAMP
 
+HALTING_SPEED = 0.1  # m/s: below it a vehicle halts (SUMO's threshold in its queue and summary outputs)
+
 if TYPE_CHECKING:
     import numpy as np
 
@@ -55,6 +57,13 @@ def stays_clear(config: StrategyConfig, ego_speed: Values, ego_length: Values, o
 def is_unmerged_ramp(lane: int, s: float, geometry: Geometry) -> bool:
     """A vehicle on the ramp or the acceleration lane that still has to merge."""
     return lane == LANE_RAMP and s < geometry.merge_zone_length
+
+
+def stands_at_zone_end(config: StrategyConfig, lane: int, s: float, speed: float, geometry: Geometry) -> bool:
+    """An unmerged ramp vehicle halting where the zone-end braking stops it: its front within ``min_gap`` of the
+    point ``zone_end_margin`` short of the end of the merging zone (the first of a queue there, not the next)."""
+    return is_unmerged_ramp(lane, s, geometry) and speed < HALTING_SPEED \
+        and s >= geometry.merge_zone_length - config.zone_end_margin - config.min_gap
 
 
 def is_mainline_right(lane: int, s: float, geometry: Geometry) -> bool:

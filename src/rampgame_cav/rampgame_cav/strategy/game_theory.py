@@ -66,8 +66,12 @@ class GameTheoryStrategy:
     def decide_tracked(self, observation: Observation, detections: tuple[Detection, ...]) -> Decision:
         """:meth:`decide` once the radar returns went through the track memory: ``detections`` are
         this step's returns followed by the coasted tracks (the batched decide keeps that memory itself)."""
+        self.observe(observation.step, observation.ego.lane, observation.v2v)
+        return self.decide_observed(observation, detections)
+
+    def decide_observed(self, observation: Observation, detections: tuple[Detection, ...]) -> Decision:
+        """:meth:`decide_tracked` once this step's inputs are in the V2V bookkeeping (:meth:`observe`)."""
         cfg, ego, geometry, step = self.config, observation.ego, observation.geometry, observation.step
-        self.observe(step, ego.lane, observation.v2v)
         base = self._lane_acceleration(ego, detections, ego.lane)
         if not plays_merging_games(ego, geometry):
             return free_road_decision(clamp_acceleration(cfg, base), observation.v2v)

@@ -15,6 +15,13 @@ the game's own code:
 * ``MERGE``: an unmerged ramp CAV merges at the car-following acceleration once module 6's gap test confirms it
   (signalling meanwhile); else ``FOLLOW``.
 
+At a stand-off at the end of the zone (``zone_end_standoff``, default on) the move is not made: the CAV makes the
+game's own decision, modules 1-6 with the liveness rules, as long as it lasts. A stand-off is the ego, or a CAV
+competitor by its fresh V2V state, standing at the end of the zone unmerged
+(:func:`~rampgame_cav.strategy.conflict.stands_at_zone_end`): there a stopped CAV's observation repeats, so a
+deterministic policy repeats its move, and a move the game would not make (leading a queue that does not open)
+holds the ramp for as long as the queue stands (docs/algorithm.md #22).
+
 The V2V exchange is the game's: an invitation to every competitor not identified as legacy (module 3), with the
 ego's costs for the pair it plays, its state only for the others, and the answers to invitations. The move is the
 policy's choice every ``interval_steps`` steps and held in between (``choose``: a perception to a move).
@@ -30,10 +37,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from rampgame_cav.strategy.config import StrategyConfig
-from rampgame_cav.strategy.conflict import is_unmerged_ramp
+from rampgame_cav.strategy.conflict import is_unmerged_ramp, stands_at_zone_end
 from rampgame_cav.strategy.consensus import clamp_acceleration
-from rampgame_cav.strategy.game_theory import responses_to_invitations
-from rampgame_cav.strategy.model import Decision, Move, Observation, OutgoingV2V, check_count
+from rampgame_cav.strategy.game_theory import Competitor, responses_to_invitations
+from rampgame_cav.strategy.model import Decision, EgoState, Geometry, Move, Observation, OutgoingV2V, check_count
 from rampgame_cav.strategy.network import PolicyNetwork
 from rampgame_cav.strategy.players import PlayerKind
 from rampgame_cav.strategy.policy import Perception, PolicyStrategy
@@ -92,6 +99,8 @@ class MovesStrategy(PolicyStrategy):
         cfg, observation, tracks = self.config, perception.observation, perception.tracks
         ego, geometry, step = observation.ego, observation.geometry, observation.step
         competitors = self.competitors(ego, tracks, observation.v2v, geometry)
+        if cfg.zone_end_standoff and self.in_zone_end_standoff(ego, competitors, step, geometry):
+            return self.decide_observed(observation, tracks)
         nearest = min(competitors, key=lambda c: abs(c.s - ego.s), default=None)
         acceleration, role, games, costs = perception.follow_bound, Role.FREE, (), {}
         if move in (Move.YIELD, Move.LEAD) and nearest is not None:
@@ -125,3 +134,16 @@ class MovesStrategy(PolicyStrategy):
                 acceleration = min(acceleration, perception.zone_end_bound)
         return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), games,
                         signal_lane)
+
+    def in_zone_end_standoff(self, ego: EgoState, competitors: list[Competitor], step: int,
+                             geometry: Geometry) -> bool:
+        """Whether the ego, or a competitor by the fresh state it shared over V2V, stands at the end of the zone
+        (:func:`~rampgame_cav.strategy.conflict.stands_at_zone_end`; a radar return's speed is too noisy)."""
+        cfg = self.config
+        if stands_at_zone_end(cfg, ego.lane, ego.s, ego.speed, geometry):
+            return True
+        for competitor in competitors:
+            shared = self._fresh_state(competitor.track_id, step)
+            if shared is not None and stands_at_zone_end(cfg, shared.lane, shared.s, shared.speed, geometry):
+                return True
+        return False
