@@ -77,6 +77,15 @@ def test_a_runs_g_per_mile_is_movestars_own_from_its_trajectories(tmp_path):
         assert metrics[name]["vehicles"] == len(traces) > 10
     assert json.loads((tmp_path / "metrics.json").read_text())["ramp"]["fuel_g_per_mile"] == \
         metrics["ramp"]["fuel_g_per_mile"]
+    # the entry wait: each vehicle's insertion delay (SUMO's tripinfo) counted in its class's time
+    sumo = tripinfo_summary(tmp_path / "sumo" / "tripinfo.xml", lambda v: 1 if v.startswith("ramp") else 0)
+    for name in ("mainline", "ramp"):
+        m = metrics[name]
+        hours = m["vht_hours"] + sumo[name].depart_delay_total_s / 3600.0
+        assert m["avg_speed_with_entry_wait_mps"] == pytest.approx(m["vmt_miles"] * 1609.34 / (hours * 3600.0))
+        assert m["avg_speed_with_entry_wait_mps"] <= m["avg_speed_mps"]
+    # and the run names the code that made it
+    assert set(metrics["code"]) == {"commit", "dirty"}
 
 
 def test_confidence_interval():

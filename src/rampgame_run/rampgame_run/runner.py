@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import dataclasses
 import fcntl
-import importlib.metadata
 import json
 import os
 import random
@@ -22,11 +21,13 @@ import yaml
 
 from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_run.graph import PARAMS_FILE, SPEC_FILE, RunningGraph, fleet_names, graph_of, observer_names, start
+from rampgame_run.provenance import code_revision, software_versions
 from rampgame_run.results import write_json
 from rampgame_cav.strategy import StrategyConfig, strategy_factory
 from rampgame_wire.config import flatten
 from rampgame_wire.records import StepData
-from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, VEHICLES_FILE, MetricsCollector, tripinfo_summary
+from sumo_bridge.metrics import (COLLECTED_FILE, TRAJECTORIES_FILE, VEHICLES_FILE, MetricsCollector,
+                                 speed_with_entry_wait, tripinfo_summary)
 from rampgame_fuel import FuelModel
 from sumo_bridge.demand import check_servable, departures, with_human_driver
 from sumo_bridge.frame import build_frame
@@ -117,17 +118,6 @@ def _with_cell(scenario: ScenarioConfig, demand: float, penetration: float, seed
                             duration=float(duration))
 
 
-def software_versions() -> dict[str, str]:
-    """Versions that results depend on."""
-    names = ("ros-jazzy-rclpy", "libsumo", "numpy", "rosbags")
-    versions = {n: importlib.metadata.version(n) for n in names}
-    from sumo_bridge.simulation import sumo_version  # SUMO only where a run needs it (not rampgame analyze)
-
-    versions["eclipse-sumo"] = sumo_version()
-    versions["python"] = sys.version.split()[0]
-    return versions
-
-
 def assemble_metrics(config: RunConfig, collected: dict, bridge_summary: dict, tripinfo: Path, origin_of,
                      wall_time: float) -> dict:
     """The metrics.json document of a run."""
@@ -137,7 +127,9 @@ def assemble_metrics(config: RunConfig, collected: dict, bridge_summary: dict, t
     for name in ("ramp", "mainline"):
         c, t = collected[name], trips[name]
         out[name] = {**c, "fuel_g_per_mile_hbefa": t.hbefa_fuel_g_per_mile, "travel_time_s": t.travel_time_s,
-                     "depart_delay_s": t.depart_delay_s, "tripinfo_avg_speed_mps": t.avg_speed_mps}
+                     "depart_delay_s": t.depart_delay_s, "tripinfo_avg_speed_mps": t.avg_speed_mps,
+                     "avg_speed_with_entry_wait_mps": speed_with_entry_wait(c["vmt_miles"], c["vht_hours"],
+                                                                            t.depart_delay_total_s)}
     out["merge"] = collected["merge"]
     out["safety"] = collected["safety"]
     out.update({
@@ -169,6 +161,7 @@ def assemble_metrics(config: RunConfig, collected: dict, bridge_summary: dict, t
         "scenario": scenario.as_dict(),
         "strategy_parameters": config.strategy.as_dict(),
         "software": software_versions(),
+        "code": code_revision(),
     })
     return out
 

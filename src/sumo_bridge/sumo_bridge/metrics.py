@@ -232,6 +232,14 @@ class TripSummary:
     travel_time_s: float       # mean duration
     depart_delay_s: float      # mean insertion delay
     hbefa_fuel_g_per_mile: float
+    depart_delay_total_s: float  # sum of the insertion delays: the time the class waited before the network
+
+
+def speed_with_entry_wait(vmt_miles: float, vht_hours: float, entry_wait_s: float) -> float:
+    """A class's average speed with its vehicles' insertion delays counted in its time: VMT / (VHT + the waits
+    before SUMO could insert them), in m/s (the paper's measure is VMT / VHT, which leaves the wait out)."""
+    time = vht_hours * 3600.0 + entry_wait_s
+    return vmt_miles * METERS_PER_MILE / time if time > 0 else math.nan
 
 
 def tripinfo_summary(tripinfo: Path, origin_of) -> dict[str, TripSummary]:
@@ -245,9 +253,9 @@ def tripinfo_summary(tripinfo: Path, origin_of) -> dict[str, TripSummary]:
     out = {}
     for name, r in rows.items():
         if not r:
-            out[name] = TripSummary(0, math.nan, math.nan, math.nan, math.nan)
+            out[name] = TripSummary(0, math.nan, math.nan, math.nan, math.nan, 0.0)
             continue
         length, duration, delay, fuel = (math.fsum(c) for c in zip(*r))
         out[name] = TripSummary(len(r), length / duration, duration / len(r), delay / len(r),
-                                (fuel / 1000.0) / (length / METERS_PER_MILE))
+                                (fuel / 1000.0) / (length / METERS_PER_MILE), delay)
     return out

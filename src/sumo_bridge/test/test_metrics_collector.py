@@ -225,11 +225,13 @@ def test_sumos_trip_records_per_class(tmp_path):
     assert (ramp.vehicles, main.vehicles) == (2, 1)
     assert ramp.avg_speed_mps == pytest.approx(1200 / 100) and main.avg_speed_mps == pytest.approx(20.0)
     assert ramp.travel_time_s == pytest.approx(50.0) and ramp.depart_delay_s == pytest.approx(4.0)
+    assert (ramp.depart_delay_total_s, main.depart_delay_total_s) == (8.0, 0.0)
     # 80 g over 1200 m = 0.74565 mi: 107.29 g/mile
     assert ramp.hbefa_fuel_g_per_mile == pytest.approx(80.0 / (1200 / 1609.34))
     assert main.hbefa_fuel_g_per_mile == pytest.approx(20.0 / (700 / 1609.34))
     only_main = tripinfo_summary(tripinfo, lambda v: 0)
     empty = only_main["ramp"]
+    assert empty.depart_delay_total_s == 0.0
     assert empty.vehicles == 0 and all(math.isnan(x) for x in (empty.avg_speed_mps, empty.travel_time_s,
                                                                empty.depart_delay_s, empty.hbefa_fuel_g_per_mile))
     assert only_main["mainline"].vehicles == 3
@@ -266,3 +268,12 @@ def test_the_running_exact_sum_is_fsum_of_everything_added_bit_for_bit():
     for v in [0.1] * 10:
         naive.add(v)
     assert naive.value() == 1.0 != sum([0.1] * 10)  # exact, not the running float sum (0.9999999999999999)
+
+
+def test_the_speed_with_the_entry_wait_counts_the_wait_in_the_time():
+    from sumo_bridge.metrics import speed_with_entry_wait
+
+    # 10 miles in 0.25 h on the network, and the class waited 900 s before it: 16093.4 m / 1800 s
+    assert speed_with_entry_wait(10.0, 0.25, 900.0) == pytest.approx(16093.4 / 1800.0)
+    assert speed_with_entry_wait(10.0, 0.25, 0.0) == pytest.approx(16093.4 / 900.0)  # no wait: VMT / VHT
+    assert math.isnan(speed_with_entry_wait(0.0, 0.0, 0.0))  # a class that never drove has no speed
