@@ -8,7 +8,8 @@ import pytest
 from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_cav.strategy import GameTheoryStrategy, Geometry, Origin, StrategyConfig
 from rampgame_cav.strategy import batch as batch_module
-from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, PerVehicleBatch, RadarRows
+from rampgame_cav.strategy.batch import GameTheoryBatch, PerVehicleBatch
+from rampgame_cav.strategy.rows import CavRows, RadarRows
 from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.metrics import MetricsCollector
 from rampgame_fuel import FuelModel

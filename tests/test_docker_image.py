@@ -40,7 +40,7 @@ def test_the_image_installs_every_package_the_lock_pins_but_what_ros_brings_from
     pinned = _pinned()
     missing = [line for name, line in pinned.items() if name not in installed and not image.from_apt(name)]
     assert not missing
-    for name in ("eclipse-sumo", "libsumo", "numpy", "rosbags", "matplotlib", "salib", "dask", "distributed",
+    for name in ("eclipse-sumo", "libsumo", "numpy", "numba", "rosbags", "matplotlib", "salib", "dask", "distributed",
                  "pettingzoo", "gymnasium", "pytest", "hypothesis"):
         assert name in installed, name
     # what is left to apt is ROS and its build's own tooling: a name no ROS or colcon distribution needs is not

@@ -24,7 +24,7 @@ from rclpy.node import Node
 from rampgame_cav.lockstep import WholeStep, StepAssembler, StepNotice
 from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import Geometry, StrategyConfig, V2VKind, V2VMessage, strategy_factory
-from rampgame_cav.strategy.batch import CavRows, RadarRows
+from rampgame_cav.strategy.rows import CavRows, RadarRows
 from rampgame_wire.conversions import (command_batch, decode, deliveries, radar_columns, state_columns, v2v_batch,
                                        v2v_messages)
 from rampgame_wire.node_main import run_node

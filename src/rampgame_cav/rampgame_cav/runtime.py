@@ -15,7 +15,8 @@ from dataclasses import dataclass
 
 from rampgame_cav.strategy import (Decision, GameTheoryStrategy, Geometry, Origin, StrategyConfig, V2VMessage,
                                    strategy_factory)
-from rampgame_cav.strategy.batch import CavRows, GameTheoryBatch, Inbox, PerVehicleBatch, RadarRows
+from rampgame_cav.strategy.batch import GameTheoryBatch, PerVehicleBatch
+from rampgame_cav.strategy.rows import CavRows, Inbox, RadarRows
 from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_wire.records import Command
 

@@ -13,7 +13,7 @@ import numpy as np
 import rampgame_cav.fleet_node  # the DDS adapter, with rclpy and the wire package
 from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import Geometry, StrategyConfig
-from rampgame_cav.strategy.batch import CavRows, RadarRows
+from rampgame_cav.strategy.rows import CavRows, RadarRows
 host = AgentHost("game_theory", StrategyConfig(), Geometry())
 cavs = CavRows(["main.1"], np.array([0]), np.array([0]), np.array([-50.0]), np.array([10.0]), np.array([0.0]),
                np.array([5.0]))

@@ -31,7 +31,7 @@ from rampgame_learning.reward import RewardConfig, step_rewards
 from rampgame_run.runner import RunConfig
 from rampgame_cav.runtime import AgentStep
 from rampgame_cav.strategy import Decision, Observation, StrategyConfig
-from rampgame_cav.strategy.batch import detections_of, ego_of
+from rampgame_cav.strategy.rows import detections_of, ego_of
 from rampgame_cav.strategy.features import FEATURE_SIZE
 from rampgame_cav.strategy.model import check_count
 from rampgame_cav.strategy.moves import Move, MovesStrategy

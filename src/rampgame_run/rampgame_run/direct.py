@@ -16,7 +16,7 @@ import numpy as np
 from rampgame_cav.lockstep import V2VMailbox
 from rampgame_cav.runtime import AgentHost, AgentStep
 from rampgame_cav.strategy import Geometry, StrategyConfig
-from rampgame_cav.strategy.batch import CavRows, Inbox, RadarRows
+from rampgame_cav.strategy.rows import CavRows, Inbox, RadarRows
 from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_wire.conversions import radar_targets
 from rampgame_wire.records import Command, StepData

@@ -8,7 +8,7 @@ import subprocess
 import sys
 from pathlib import Path
 
-VERSIONED = ("ros-jazzy-rclpy", "libsumo", "numpy", "rosbags")
+VERSIONED = ("ros-jazzy-rclpy", "libsumo", "numpy", "numba", "rosbags")
 
 
 def software_versions() -> dict[str, str]:

@@ -15,9 +15,12 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numba import njit
 
 from rampgame_wire.enums import Sensor
 from rampgame_wire.records import RadarReturns
+
+SENSOR_FRONT, SENSOR_REAR = int(Sensor.FRONT), int(Sensor.REAR)  # plain integers, for the compiled kernel
 
 
 @dataclass(frozen=True)
@@ -57,54 +60,87 @@ class Radar:
     def scan(self, s: np.ndarray, lane: np.ndarray, speed: np.ndarray, cav_index: np.ndarray) -> RadarReturns:
         """Detections of the CAVs ``cav_index`` among all vehicles (front bumpers ``s``, logical lanes).
 
-        Vectorised over CAVs: vehicles are sorted by (lane, s) once; for each covered lane
-        offset the nearest vehicle ahead and behind every CAV comes from one ``searchsorted``.
-        Detections are ordered per CAV, by lane offset (right to left), front before rear.
+        The true targets come from the compiled :func:`true_targets`; then misses and noise are drawn for every
+        true target at once, in that fixed order: deterministic per seed. Detections are ordered per CAV, by
+        lane offset (right to left), front before rear.
         """
         cfg = self.config
         cav_index = np.asarray(cav_index, dtype=np.int64)
         n_cav = len(cav_index)
-        offsets = np.arange(-cfg.lanes_covered, cfg.lanes_covered + 1)
         if n_cav == 0 or len(s) < 2:
             return _empty(n_cav)
-        # one sorted key per vehicle: lanes far apart, position within the lane
-        stride = 4.0 * (np.abs(s).max() + cfg.front_range + cfg.rear_range + 1.0)
-        key = lane.astype(np.float64) * stride + s
-        order = np.argsort(key, kind="stable")
-        sorted_key = key[order]
-        ego_s = s[cav_index]
-        query = (lane[cav_index][:, None] + offsets[None, :]) * stride + ego_s[:, None]   # (n_cav, lanes)
-        ahead = np.searchsorted(sorted_key, query, side="right")
-        # behind: in the ego's lane the vehicle before it; in other lanes also one exactly
-        # beside it (same s), which the rear sensor covers: no blind spot alongside
-        behind = np.where(offsets[None, :] == 0, np.searchsorted(sorted_key, query, side="left"), ahead) - 1
-        ahead_ok = ahead < len(order)
-        behind_ok = behind >= 0
-        ahead_target = order[np.minimum(ahead, len(order) - 1)]
-        behind_target = order[np.maximum(behind, 0)]
-        target_lane = lane[cav_index][:, None] + offsets[None, :]
-        ahead_ok &= (lane[ahead_target] == target_lane) & (s[ahead_target] - ego_s[:, None] <= cfg.front_range)
-        behind_ok &= (lane[behind_target] == target_lane) & (ego_s[:, None] - s[behind_target] <= cfg.rear_range)
-        ahead_ok &= ahead_target != cav_index[:, None]
-        behind_ok &= behind_target != cav_index[:, None]
-        # (n_cav, lanes, 2): front then rear per lane; the valid ones in row-major order
-        targets = np.empty((n_cav, len(offsets), 2), dtype=np.int64)
-        targets[:, :, 0], targets[:, :, 1] = ahead_target, behind_target
-        valid = np.empty(targets.shape, dtype=bool)
-        valid[:, :, 0], valid[:, :, 1] = ahead_ok, behind_ok
-        slot, column = np.nonzero(valid.reshape(n_cav, -1))
-        target = targets.reshape(n_cav, -1)[slot, column]
-        sensor = np.where(column % 2 == 0, Sensor.FRONT, Sensor.REAR).astype(np.uint8)
-        owner = cav_index[slot]
-        # misses and noise drawn for every true target in a fixed order: deterministic per seed
+        slot, target, sensor = true_targets(np.asarray(s, dtype=np.float64), np.asarray(lane, dtype=np.int64),
+                                            cav_index, cfg.lanes_covered, float(cfg.front_range),
+                                            float(cfg.rear_range))
         n = len(target)
-        detected = self._rng.random(n) < cfg.detection_probability
-        distance = s[target] - s[owner] + self._rng.normal(0.0, cfg.range_noise_std, n)
-        range_rate = speed[target] - speed[owner] + self._rng.normal(0.0, cfg.range_rate_noise_std, n)
-        kept_counts = np.bincount(slot[detected], minlength=n_cav)
-        first = np.cumsum(kept_counts) - kept_counts
-        return RadarReturns(first.astype(np.uint32), kept_counts.astype(np.uint32), target[detected],
-                            sensor[detected], distance[detected], range_rate[detected])
+        uniform = self._rng.random(n)
+        range_noise = self._rng.normal(0.0, cfg.range_noise_std, n)
+        range_rate_noise = self._rng.normal(0.0, cfg.range_rate_noise_std, n)
+        return RadarReturns(*detected_returns(np.asarray(s, dtype=np.float64), np.asarray(speed, dtype=np.float64),
+                                              cav_index, slot, target, sensor, uniform < cfg.detection_probability,
+                                              range_noise, range_rate_noise))
+
+
+@njit(cache=True)
+def true_targets(s: np.ndarray, lane: np.ndarray, cav_index: np.ndarray, lanes_covered: int, front_range: float,
+                 rear_range: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Every CAV's true targets before misses and noise: (the CAV's slot in ``cav_index``, the target's vehicle
+    index, its sensor), per CAV by lane offset (right to left), front before rear.
+
+    The vehicles are sorted by (lane, s) once, lanes far apart on one key; in every covered lane the front sensor
+    sees the nearest vehicle ahead of the ego's front (the first key above it) within ``front_range``, the rear
+    one the nearest behind within ``rear_range``: in the ego's lane the vehicle before it, in another lane also
+    one exactly beside it (same s): no blind spot alongside. Needs two vehicles or more."""
+    n, n_cav, width = len(s), len(cav_index), 2 * lanes_covered + 1
+    stride = 4.0 * (np.abs(s).max() + front_range + rear_range + 1.0)
+    key = lane.astype(np.float64) * stride + s
+    order = np.argsort(key, kind="mergesort")
+    sorted_key = key[order]
+    slot = np.empty(2 * width * n_cav, dtype=np.int64)
+    target = np.empty(2 * width * n_cav, dtype=np.int64)
+    sensor = np.empty(2 * width * n_cav, dtype=np.uint8)
+    found = 0
+    for i in range(n_cav):
+        ego = cav_index[i]
+        ego_s = s[ego]
+        for offset in range(-lanes_covered, lanes_covered + 1):
+            target_lane = lane[ego] + offset
+            query = float(target_lane) * stride + ego_s
+            ahead = np.searchsorted(sorted_key, query, side="right")
+            behind = (np.searchsorted(sorted_key, query, side="left") if offset == 0 else ahead) - 1
+            if ahead < n:
+                t = order[ahead]
+                if lane[t] == target_lane and s[t] - ego_s <= front_range and t != ego:
+                    slot[found], target[found], sensor[found] = i, t, SENSOR_FRONT
+                    found += 1
+            if behind >= 0:
+                t = order[behind]
+                if lane[t] == target_lane and ego_s - s[t] <= rear_range and t != ego:
+                    slot[found], target[found], sensor[found] = i, t, SENSOR_REAR
+                    found += 1
+    return slot[:found], target[:found], sensor[:found]
+
+
+@njit(cache=True)
+def detected_returns(s: np.ndarray, speed: np.ndarray, cav_index: np.ndarray, slot: np.ndarray, target: np.ndarray,
+                     sensor: np.ndarray, detected: np.ndarray, range_noise: np.ndarray, range_rate_noise: np.ndarray
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """The returns of the true targets that were ``detected``, with their noisy distance and range rate, as the
+    fields of :class:`~rampgame_wire.records.RadarReturns` (CAV i's returns: ``first[i] .. first[i] + count[i]``)."""
+    kept = np.flatnonzero(detected)
+    count = np.zeros(len(cav_index), dtype=np.uint32)
+    distance = np.empty(len(kept))
+    range_rate = np.empty(len(kept))
+    for k in range(len(kept)):
+        j = kept[k]
+        owner, t = cav_index[slot[j]], target[j]
+        count[slot[j]] += 1
+        distance[k] = s[t] - s[owner] + range_noise[j]
+        range_rate[k] = speed[t] - speed[owner] + range_rate_noise[j]
+    first = np.zeros(len(cav_index), dtype=np.uint32)
+    for i in range(1, len(cav_index)):
+        first[i] = first[i - 1] + count[i - 1]
+    return first, count, target[kept], sensor[kept], distance, range_rate
 
 
 def _empty(n_cav: int) -> RadarReturns:

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+from collections import namedtuple
 from collections.abc import Mapping
 from dataclasses import dataclass, fields
 from pathlib import Path
@@ -18,6 +19,7 @@ from rampgame_wire.config import build, load_section
 
 D2E_MODES = ("predicted", "current")
 COMPETITOR_MODELS = ("constant_speed", "complementary")
+NUMERIC_TYPES = {"float": float, "int": int, "bool": bool}  # the fields a compiled kernel reads
 
 
 @dataclass(frozen=True)
@@ -126,6 +128,15 @@ class StrategyConfig:
         """A copy with some parameters changed (validated again)."""
         return dataclasses.replace(self, **changes)
 
+    def kernel_params(self) -> tuple:
+        """The numeric and boolean parameters as a named tuple (:data:`KernelParams`, floats as floats): what the
+        compiled kernels take for ``config``; the equations read it by the same attribute names."""
+        return KernelParams(*(NUMERIC_TYPES[f.type](getattr(self, f.name)) for f in fields(self)
+                              if f.type in NUMERIC_TYPES))
+
     def as_dict(self) -> dict[str, Any]:
         """Parameter name -> value, e.g. for a ROS parameter file or a results record."""
         return dataclasses.asdict(self)
+
+
+KernelParams = namedtuple("KernelParams", [f.name for f in fields(StrategyConfig) if f.type in NUMERIC_TYPES])

@@ -10,6 +10,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING
 
+from numba.extending import register_jitable
+
 from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.model import Detection, EgoState, Geometry
 from rampgame_wire.enums import LANE_RAMP
@@ -22,6 +24,7 @@ if TYPE_CHECKING:
     Values = float | np.ndarray
 
 
+@register_jitable
 def safe_distance(config: StrategyConfig, ego_speed: float) -> float:
     """D_safe of Eq. 2: ``safe_distance`` plus ``safe_distance_time_gap`` times the ego speed."""
     return config.safe_distance + config.safe_distance_time_gap * ego_speed
@@ -33,6 +36,7 @@ def is_potential_conflict(config: StrategyConfig, ego_speed: float, ego_length: 
     return not stays_clear(config, ego_speed, ego_length, other_distance, other_speed, other_length)
 
 
+@register_jitable
 def stays_clear(config: StrategyConfig, ego_speed: Values, ego_length: Values, other_distance: Values,
                 other_speed: Values, other_length: Values) -> bool | np.ndarray:
     """Whether the other vehicle stays out of the band around the ego for the whole horizon: floats, or numpy

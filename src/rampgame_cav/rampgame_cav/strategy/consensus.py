@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from numba.extending import register_jitable
+
 from rampgame_cav.strategy.config import StrategyConfig
 
 
+@register_jitable
 def consensus_acceleration(config: StrategyConfig, ego_s: float, ego_speed: float, target_s: float,
                            target_speed: float, target_length: float, delay: float = 0.0) -> float:
     """Eq. 1: acceleration that brings the ego to the desired gap behind a target.
@@ -20,11 +23,13 @@ def consensus_acceleration(config: StrategyConfig, ego_s: float, ego_speed: floa
     return -config.consensus_k * (spacing_error + config.consensus_gamma * (ego_speed - target_speed))
 
 
+@register_jitable
 def speed_tracking_acceleration(config: StrategyConfig, speed: float) -> float:
     """Acceleration towards the desired speed on a free road (not clamped)."""
     return config.speed_gain * (config.desired_speed - speed)
 
 
+@register_jitable
 def clamp_acceleration(config: StrategyConfig, acceleration: float) -> float:
     """Clamp to the configured range (Table 3: -5..3 m/s^2)."""
     return min(config.accel_max, max(config.accel_min, acceleration))
