@@ -56,6 +56,7 @@ class Radar:
     def __init__(self, config: RadarConfig, seed: int) -> None:
         self.config = config
         self._rng = np.random.default_rng(np.random.SeedSequence([seed, 17]))
+        _load_kernels()
 
     def scan(self, s: np.ndarray, lane: np.ndarray, speed: np.ndarray, cav_index: np.ndarray) -> RadarReturns:
         """Detections of the CAVs ``cav_index`` among all vehicles (front bumpers ``s``, logical lanes).
@@ -141,6 +142,15 @@ def detected_returns(s: np.ndarray, speed: np.ndarray, cav_index: np.ndarray, sl
     for i in range(1, len(cav_index)):
         first[i] = first[i - 1] + count[i - 1]
     return first, count, target[kept], sensor[kept], distance, range_rate
+
+
+def _load_kernels() -> None:
+    """Call the kernels once on the argument types :meth:`Radar.scan` passes: they are loaded from numba's disk
+    cache (or compiled) before the run, not inside its first step."""
+    s, lane, cav_index = np.array([0.0, 1.0]), np.zeros(2, dtype=np.int64), np.zeros(1, dtype=np.int64)
+    slot, target, sensor = true_targets(s, lane, cav_index, 1, 1.0, 1.0)
+    noise = np.zeros(len(slot))
+    detected_returns(s, s, cav_index, slot, target, sensor, noise < 1.0, noise, noise)
 
 
 def _empty(n_cav: int) -> RadarReturns:

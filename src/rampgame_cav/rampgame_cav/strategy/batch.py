@@ -28,7 +28,8 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from rampgame_cav.strategy.batch_kernels import MEMORY_COLUMNS, OWNER, TRACK, follow_and_screen, update_tracks
+from rampgame_cav.strategy.batch_kernels import (MEMORY_COLUMNS, OWNER, TRACK, follow_and_screen, load_kernels,
+                                                 update_tracks)
 from rampgame_cav.strategy.config import StrategyConfig
 from rampgame_cav.strategy.consensus import stop_before_acceleration
 from rampgame_cav.strategy.game_theory import GameTheoryStrategy, free_road_decision
@@ -77,6 +78,7 @@ class GameTheoryBatch:
     def __init__(self, config: StrategyConfig, geometry: Geometry) -> None:
         self.config, self.geometry = config, geometry
         self._params = config.kernel_params()
+        load_kernels(self._params)
         self.strategies: dict[str, GameTheoryStrategy] = {}
         self._codes: dict[str, int] = {}  # vehicle id -> integer code, for array keys
         self._ids: list[str] = []         # code -> vehicle id
@@ -101,22 +103,19 @@ class GameTheoryBatch:
         if len(self._ids) >= self._compact_at:
             self._compact()
         owners = self._encode(cavs.vehicle_id)
-        counts = np.asarray(radar.count, dtype=np.int64)
-        rows = _block_rows(np.asarray(radar.first, dtype=np.int64), counts, len(radar.track_id))
-        track = self._encode(radar.track_id if rows is None else [radar.track_id[j] for j in rows.tolist()])
-        lane, distance, range_rate, length = (np.asarray(values, dtype=np.float64) if rows is None
-                                              else np.asarray(values, dtype=np.float64)[rows]
-                                              for values in (radar.lane, radar.distance, radar.range_rate,
-                                                             radar.length))
+        first, counts = np.asarray(radar.first, dtype=np.int64), np.asarray(radar.count, dtype=np.int64)
+        track = self._encode(radar.track_id)
+        lane, distance, range_rate, length = (np.asarray(values, dtype=np.float64) for values in (
+            radar.lane, radar.distance, radar.range_rate, radar.length))
         self.memory, c_track, c_lane, c_distance, c_range_rate, c_length, coasted_from = update_tracks(
-            step, owners, counts, track, lane, distance, range_rate, length, self.memory, self._rank,
+            step, owners, first, counts, track, lane, distance, range_rate, length, self.memory, self._rank,
             cfg.track_coast_steps, geometry.step_length)
         ego_s, ego_speed = np.asarray(cavs.s, dtype=np.float64), np.asarray(cavs.speed, dtype=np.float64)
         ego_lane = np.asarray(cavs.lane, dtype=np.int64)
         acceleration, in_conflict, unmerged, mainline_right, merging = follow_and_screen(
             self._params, geometry.merge_zone_length, ego_lane, ego_s, ego_speed,
-            np.asarray(cavs.length, dtype=np.float64), counts, lane, distance, range_rate, length, coasted_from,
-            c_lane, c_distance, c_range_rate, c_length)
+            np.asarray(cavs.length, dtype=np.float64), first, counts, lane, distance, range_rate, length,
+            coasted_from, c_lane, c_distance, c_range_rate, c_length)
         # where merging games are played (an unmerged ramp CAV, a mainline right-lane CAV), only a CAV with a
         # competitor in conflict (Eq. 2) among its tracks or an invitation (below) has a non-empty conflict list;
         # an unmerged ramp CAV also decides its merge (module 6) in the acceleration lane, and brakes for the
@@ -178,13 +177,3 @@ class GameTheoryBatch:
 
 def _invited(v2v: tuple[V2VMessage, ...]) -> bool:
     return any(m.kind == V2VKind.INVITATION for m in v2v)
-
-
-def _block_rows(first: np.ndarray, count: np.ndarray, flat: int) -> np.ndarray | None:
-    """The flat indices of blocks ``[first[i], first[i] + count[i])``, block after block; None when that is
-    every one of the ``flat`` entries in order (nothing to gather)."""
-    total = int(count.sum())
-    shift = first - np.concatenate(([0], np.cumsum(count)[:-1]))
-    if total == flat and not shift[count > 0].any():
-        return None
-    return np.repeat(shift, count) + np.arange(total)

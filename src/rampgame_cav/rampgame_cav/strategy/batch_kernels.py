@@ -2,9 +2,9 @@
 the same code interpreted), on plain arrays, with the strategy's own equations (:mod:`.consensus`,
 :mod:`.conflict`) called inside them on :meth:`StrategyConfig.kernel_params`.
 
-Each CAV's rows are its radar returns of this step (the flat block ``first[i] .. first[i] + count[i]`` of the
-returned arrays, in the order of the CAVs) followed by its coasted tracks (``coasted_from[i] ..
-coasted_from[i + 1]`` of the coasted arrays, in track-id order), as
+Each CAV's rows are its radar returns of this step (the block ``first[i] .. first[i] + count[i]`` of the flat
+return arrays, anywhere in them: a fleet's share of the bridge's radar message holds other CAVs' too) followed
+by its coasted tracks (``coasted_from[i] .. coasted_from[i + 1]`` of the coasted arrays, in track-id order), as
 :class:`~rampgame_cav.strategy.tracking.TrackMemory` lists them.
 """
 
@@ -25,30 +25,31 @@ MEMORY_WIDTH = len(MEMORY_COLUMNS)
 
 
 @njit(cache=True)
-def update_tracks(step: int, owners: np.ndarray, count: np.ndarray, track: np.ndarray, lane: np.ndarray,
+def update_tracks(step: int, owners: np.ndarray, first: np.ndarray, count: np.ndarray, track: np.ndarray,
+                  lane: np.ndarray,
                   distance: np.ndarray, range_rate: np.ndarray, length: np.ndarray, memory: np.ndarray,
                   rank: np.ndarray, coast_steps: int, step_length: float) -> tuple:
     """The track memory of every CAV through one step (the coasting rule of ``TrackMemory``).
 
-    ``owners``: the deciding CAVs' codes; ``count``: their returns this step; ``track`` ... ``length``: the
-    returns (track codes, lane, m, m/s, m), CAV after CAV; ``memory``: one row per (CAV, track) as last returned
+    ``owners``: the deciding CAVs' codes; ``first``, ``count``: their blocks of returns this step; ``track`` ...
+    ``length``: the flat returns (track codes, lane, m, m/s, m); ``memory``: one row per (CAV, track) as last returned
     (:data:`MEMORY_COLUMNS`); ``rank``: code -> position of its id in sorted id order. A deciding CAV's track not
     returned now and seen within ``coast_steps`` is coasted: extrapolated at its last range rate.
 
     Returns the new memory (kept rows, then this step's returns), the coasted tracks' codes, lanes, distances,
     range rates and lengths (per CAV in id order), and ``coasted_from`` (n + 1 offsets into them)."""
-    n, n_codes, m, returned = len(owners), len(rank), memory.shape[0], len(track)
+    n, n_codes, m, returned = len(owners), len(rank), memory.shape[0], int(count.sum())
     member = np.zeros(n_codes, dtype=np.bool_)
     slot_of_code = np.full(n_codes, -1, dtype=np.int64)
     for i in range(n):
         member[owners[i]] = True
         slot_of_code[owners[i]] = i
     now = np.empty(returned, dtype=np.int64)  # the (CAV, track) keys returned now, sorted
-    j = 0
+    q = 0
     for i in range(n):
-        for _ in range(count[i]):
-            now[j] = owners[i] * KEY_BASE + track[j]
-            j += 1
+        for j in range(first[i], first[i] + count[i]):
+            now[q] = owners[i] * KEY_BASE + track[j]
+            q += 1
     now.sort()
     coasted = np.zeros(m, dtype=np.bool_)
     keep = np.empty(m, dtype=np.bool_)
@@ -83,19 +84,19 @@ def update_tracks(step: int, owners: np.ndarray, count: np.ndarray, track: np.nd
     out = np.empty((len(kept) + returned, MEMORY_WIDTH))
     for q in range(len(kept)):
         out[q] = memory[kept[q]]
-    j = 0
+    q = len(kept)
     for i in range(n):
-        for _ in range(count[i]):
-            q = len(kept) + j
+        for j in range(first[i], first[i] + count[i]):
             out[q, OWNER], out[q, TRACK], out[q, STEP], out[q, LANE] = owners[i], track[j], step, lane[j]
             out[q, DISTANCE], out[q, RANGE_RATE], out[q, LENGTH] = distance[j], range_rate[j], length[j]
-            j += 1
+            q += 1
     return out, c_track, c_lane, c_distance, c_range_rate, c_length, coasted_from
 
 
 @njit(cache=True)
 def follow_and_screen(config, zone: float, ego_lane: np.ndarray, ego_s: np.ndarray, ego_speed: np.ndarray,
-                      ego_length: np.ndarray, count: np.ndarray, lane: np.ndarray, distance: np.ndarray,
+                      ego_length: np.ndarray, first: np.ndarray, count: np.ndarray, lane: np.ndarray,
+                      distance: np.ndarray,
                       range_rate: np.ndarray, length: np.ndarray, coasted_from: np.ndarray, c_lane: np.ndarray,
                       c_distance: np.ndarray, c_range_rate: np.ndarray, c_length: np.ndarray) -> tuple:
     """Each CAV's lane following and its place in the merge, from its rows (returns, then coasted tracks).
@@ -109,7 +110,6 @@ def follow_and_screen(config, zone: float, ego_lane: np.ndarray, ego_s: np.ndarr
     in_conflict = np.zeros(n, dtype=np.bool_)
     unmerged, mainline_right, merging = (np.zeros(n, dtype=np.bool_), np.zeros(n, dtype=np.bool_),
                                          np.zeros(n, dtype=np.bool_))
-    first = 0
     for i in range(n):
         s, v, own_lane = ego_s[i], ego_speed[i], ego_lane[i]
         unmerged[i] = own_lane == RAMP and s < zone
@@ -120,7 +120,7 @@ def follow_and_screen(config, zone: float, ego_lane: np.ndarray, ego_s: np.ndarr
         total = count[i] + coasted_from[i + 1] - coasted_from[i]
         for r in range(total):
             if r < count[i]:
-                j = first + r
+                j = first[i] + r
                 row_lane, d, rate, size = lane[j], distance[j], range_rate[j], length[j]
             else:
                 j = coasted_from[i] + r - count[i]
@@ -134,5 +134,15 @@ def follow_and_screen(config, zone: float, ego_lane: np.ndarray, ego_s: np.ndarr
             a = min(a, consensus_acceleration(config, s, v, s + leader_distance, max(0.0, v + leader_rate),
                                               leader_length))
         acceleration[i] = clamp_acceleration(config, a)
-        first += count[i]
     return acceleration, in_conflict, unmerged, mainline_right, merging
+
+
+def load_kernels(config) -> None:
+    """Call the kernels once on the argument types the batched decide passes (``config``: its
+    :meth:`~rampgame_cav.strategy.config.StrategyConfig.kernel_params`): they are loaded from numba's disk cache
+    (or compiled) before the run, not inside its first step."""
+    codes, values = np.zeros(0, dtype=np.int64), np.zeros(0)
+    coasted = update_tracks(0, codes, codes, codes, codes, values, values, values, values,
+                            np.zeros((0, MEMORY_WIDTH)), codes, 1, 0.02)[1:]
+    follow_and_screen(config, 1.0, codes, values, values, values, codes, codes, values, values, values, values,
+                      coasted[-1], *coasted[1:-1])
