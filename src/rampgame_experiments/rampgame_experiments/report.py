@@ -14,23 +14,11 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from rampgame_experiments.fidelity import MIN_SEEDS, fidelity_figures, fidelity_table, t_975  # noqa: E402
 from rampgame_experiments.overrides import describe, load_variants  # noqa: E402
+from rampgame_experiments.paper import LEVELS, PAPER_FUEL, PAPER_SPEED, PENETRATIONS  # noqa: E402
 from rampgame_run.results import VARIANTS_FILE, read_csv  # noqa: E402
 
-LEVELS = {3400.0: "Congested", 2400.0: "Moderate", 1400.0: "Light"}
-PENETRATIONS = (0.0, 0.3, 0.7, 1.0)
-# the paper's Tables 4 and 5: (demand, class) -> values at 0, 30, 70, 100 % CAVs
-PAPER_SPEED = {
-    (3400.0, "ramp"): (9.07, 13.61, 17.47, 19.01), (2400.0, "ramp"): (14.88, 16.55, 18.15, 19.07),
-    (1400.0, "ramp"): (17.84, 18.52, 19.07, 19.11), (3400.0, "mainline"): (14.32, 17.28, 18.65, 18.90),
-    (2400.0, "mainline"): (18.26, 18.48, 18.94, 19.14), (1400.0, "mainline"): (18.94, 18.98, 19.07, 19.24),
-}
-PAPER_FUEL = {
-    (3400.0, "ramp"): (167.5, 122.88, 91.13, 77.24), (2400.0, "ramp"): (119.71, 105.12, 86.67, 75.38),
-    (1400.0, "ramp"): (93.59, 86.89, 77.97, 75.14), (3400.0, "mainline"): (121.64, 95.83, 81.29, 76.70),
-    (2400.0, "mainline"): (85.22, 82.20, 76.65, 73.12), (1400.0, "mainline"): (74.89, 74.43, 74.52, 72.9),
-}
-T_975 = {1: 12.706, 2: 4.303, 3: 3.182, 4: 2.776, 5: 2.571, 6: 2.447, 7: 2.365, 8: 2.306, 9: 2.262, 10: 2.228}
 
 
 def cell_values(rows: list[dict], column: str) -> dict[tuple[float, float], list[float]]:
@@ -49,7 +37,7 @@ def mean_ci(values: list[float]) -> tuple[float, float]:
     mean = statistics.fmean(values)
     if len(values) < 2:
         return mean, 0.0
-    t = T_975.get(len(values) - 1, 1.96)
+    t = t_975(len(values) - 1)
     return mean, t * statistics.stdev(values) / math.sqrt(len(values))
 
 
@@ -168,6 +156,12 @@ def write_report(out: Path) -> Path:
     _bars(rows, demands, "fuel_g_per_mile", PAPER_FUEL, "fuel (g/mile, MOVESTAR)", out / "fig5_fuel.png")
     _lines(rows, demands, out / "vs_penetration.png")
     _time_space(rows, demands, out / "time_space.png")
+    if len(seeds) >= MIN_SEEDS:
+        lines += ["## The paper's single runs among the platform's (docs/fidelity.md)", "",
+                  "The paper ran one simulation per cell: its value against the spread of the platform's single "
+                  "runs (improvements and reductions against the same seed's baseline run).", ""]
+        lines += fidelity_table(rows)
+        lines += [""] + [f"![{path.stem}]({path.name})" for path in fidelity_figures(rows, out)] + [""]
     if len(strategies) > 1:
         lines += _comparison(first_variant, strategies, demands)
         _strategy_bars(first_variant, strategies, demands, out / "strategies.png")
