@@ -20,7 +20,6 @@ from rampgame_experiments.paper import LEVELS, PAPER_FUEL, PAPER_SPEED, PENETRAT
 from rampgame_run.results import VARIANTS_FILE, read_csv  # noqa: E402
 
 
-
 def cell_values(rows: list[dict], column: str) -> dict[tuple[float, float], list[float]]:
     """(demand, penetration) -> values of ``column`` over seeds (successful runs only)."""
     values: dict[tuple[float, float], list[float]] = defaultdict(list)
