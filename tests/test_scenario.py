@@ -118,3 +118,28 @@ def test_missing_net_file_and_unknown_edges_are_clear_errors(tmp_path):
 def test_shipped_parameter_file_holds_the_defaults():
     from conftest import REPO
     assert ScenarioConfig.from_yaml(REPO / "src" / "sumo_bridge" / "config" / "scenario.yaml") == ScenarioConfig()
+
+
+def test_an_adaptive_departure_speed_lets_the_ramp_queue_enter_slower_and_sooner(tmp_path):
+    # congested legacy traffic: with fixed departure speeds (15 m/s ramp) SUMO holds a ramp vehicle back until it
+    # can enter at 15 m/s; SUMO's departSpeed="max" enters it at the highest safe speed behind the queue instead
+    trips = {}
+    for adaptive in (False, True):
+        scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=240.0, penetration=0.0,
+                                            seed=1, adaptive_depart_speed=adaptive)
+        core = _run(scenario, tmp_path / str(adaptive))
+        routes = ET.parse(core.work_dir / "scenario.rou.xml").getroot().iter("vehicle")
+        assert {v.get("departSpeed") == "max" for v in routes} == {adaptive}
+        trips[adaptive] = [(float(t.get("departSpeed")), float(t.get("departDelay")))
+                           for t in ET.parse(core.tripinfo_file).getroot().iter("tripinfo")
+                           if t.get("id").startswith("ramp")]
+    fixed, adaptive = trips[False], trips[True]
+    assert max(speed for speed, _ in fixed) <= 15.0 + 1e-9 and min(speed for speed, _ in fixed) >= 13.0
+    assert min(speed for speed, _ in adaptive) < 10.0  # some enter behind the queue, slowly
+    mean_delay = {k: sum(delay for _, delay in v) / len(v) for k, v in trips.items()}
+    assert mean_delay[True] < 0.5 * mean_delay[False]
+
+
+def test_the_adaptive_departure_speed_is_a_boolean():
+    with pytest.raises(ValueError, match="adaptive_depart_speed must be true or false"):
+        DemandSpec(adaptive_depart_speed="yes")

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from pathlib import Path
+
 import pytest
 
 from rampgame_experiments.overrides import apply, canonical_key, describe, grid_of, load_variants, parse_set
@@ -60,3 +62,14 @@ def test_a_variants_file(tmp_path):
             load_variants(path)
     with pytest.raises(ValueError, match="cannot read"):
         load_variants(tmp_path / "none.yaml")
+
+
+def test_the_shipped_entry_variants_change_only_where_the_queue_stands(tmp_path):
+    path = Path(__file__).resolve().parents[1] / "config" / "entry_variants.yaml"
+    default, adaptive, long_entry = (apply(RunConfig.cell(3400.0, 0.3, 1, tmp_path), v) for v in load_variants(path))
+    assert not default.scenario.demand.adaptive_depart_speed and adaptive.scenario.demand.adaptive_depart_speed
+    assert adaptive.scenario.network == default.scenario.network
+    geometry, paper = long_entry.scenario.network.geometry, default.scenario.network.geometry
+    assert geometry.ramp_length - paper.ramp_length == geometry.mainline_upstream_length - \
+        paper.mainline_upstream_length == 1500.0
+    assert long_entry.scenario.demand == default.scenario.demand and long_entry.strategy == default.strategy

@@ -25,6 +25,7 @@
     scenario.demand.seed: 1
     scenario.demand.ramp_depart_speed: 15.0
     scenario.demand.mainline_depart_speed: 20.0
+    scenario.demand.adaptive_depart_speed: false
     scenario.demand.driver_types: 20
     scenario.demand.drivers.speed_factor:
     - 0.9

@@ -68,6 +68,10 @@ class DemandSpec:
     seed: int = 1
     ramp_depart_speed: float = 15.0
     mainline_depart_speed: float = 20.0
+    # False: each vehicle departs at its class's speed above (capped at its desired speed), and SUMO holds it back
+    # until it can enter at that speed; True: SUMO's departSpeed="max", the highest speed that is safe behind the
+    # traffic ahead, up to the vehicle's desired speed (docs/scenario.md, "Departure speed")
+    adaptive_depart_speed: bool = False
     driver_types: int = 20
     drivers: DriverTypeRange = field(default_factory=DriverTypeRange)
 
@@ -84,6 +88,8 @@ class DemandSpec:
             raise ValueError(f"demand.seed must lie in [0, 2^31), got {self.seed}")
         if self.driver_types < 1:
             raise ValueError(f"demand.driver_types must be >= 1, got {self.driver_types}")
+        if not isinstance(self.adaptive_depart_speed, bool):
+            raise ValueError(f"demand.adaptive_depart_speed must be true or false, got {self.adaptive_depart_speed!r}")
 
 
 @dataclass(frozen=True)
@@ -233,7 +239,8 @@ def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departu
     """The SUMO route file: driver vTypes, the CAV vType, two routes and every vehicle.
 
     A departure speed above a driver's desired speed (speed factor x limit) is capped to it,
-    since SUMO rejects a vehicle that departs faster than it may drive.
+    since SUMO rejects a vehicle that departs faster than it may drive; with ``adaptive_depart_speed`` every
+    vehicle departs at SUMO's "max" instead.
     """
     v = vehicles
     common = (f'accel="{v.accel}" decel="{v.decel}" emergencyDecel="{v.emergency_decel}" tau="{v.tau}" '
@@ -252,9 +259,10 @@ def routes_xml(spec: DemandSpec, vehicles: VehicleParameters, deps: list[Departu
     for dep in deps:
         route = "ramp" if dep.origin == Origin.RAMP else "mainline"
         desired = min(v.max_speed, types[dep.type_id]["speedFactor"] * speed_limit)
+        depart_speed = "max" if spec.adaptive_depart_speed else f"{min(dep.depart_speed, desired):.2f}"
         lines.append(
             f'    <vehicle id="{dep.vehicle_id}" type="{dep.type_id}" route="{route}" depart="{dep.time:.2f}" '
             f'departLane="{dep.depart_lane}" departPos="base" '
-            f'departSpeed="{min(dep.depart_speed, desired):.2f}"/>')
+            f'departSpeed="{depart_speed}"/>')
     lines.append("</routes>")
     return "\n".join(lines) + "\n"
