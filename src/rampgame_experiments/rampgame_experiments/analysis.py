@@ -28,5 +28,5 @@ def metrics_from_bag(bag: Path) -> dict:
             legacy, cavs = pair
             collector.observe(msg.step, [*legacy.id, *cavs.id], [*legacy.origin, *cavs.origin],
                               [*legacy.lane, *cavs.lane], [*legacy.s, *cavs.s], [*legacy.speed, *cavs.speed],
-                              [False] * len(legacy.id) + [True] * len(cavs.id))
+                              [*legacy.length, *cavs.length], [False] * len(legacy.id) + [True] * len(cavs.id))
     return collector.result(FuelModel.load())

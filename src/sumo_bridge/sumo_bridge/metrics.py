@@ -95,8 +95,8 @@ class MetricsCollector:
         self.cav_max_zone_end_wait_steps = 0  # the same, CAVs only (the strategy's liveness)
 
     def observe(self, step: int, ids: Sequence[str], origin: Sequence[int], lane: Sequence[int],
-                s: Sequence[float], speed: Sequence[float], is_cav: Sequence[bool]) -> None:
-        """One step's states (any vehicle order)."""
+                s: Sequence[float], speed: Sequence[float], length: Sequence[float], is_cav: Sequence[bool]) -> None:
+        """One step's states (any vehicle order; ``s`` the front bumpers, ``length`` each vehicle's own)."""
         dt = self.step_length
         if step % self._per_second == 0:
             self._finish_second()
@@ -134,7 +134,7 @@ class MetricsCollector:
             totals = self._totals[CLASSES[o]]
             totals.distance.add(math.fsum(speeds) * dt)
             totals.time.add(len(speeds) * dt)
-        self._observe_ttc(np.asarray(lane), np.asarray(s), np.asarray(speed))
+        self._observe_ttc(np.asarray(lane), np.asarray(s), np.asarray(speed), np.asarray(length, dtype=np.float64))
 
     def _finish_second(self) -> None:
         """Close the second that just ended: each vehicle seen in it gets its mean speed over it."""
@@ -160,19 +160,23 @@ class MetricsCollector:
     def observe_data(self, data: StepData) -> None:
         """One step of the bridge's own data."""
         self.observe(data.step, data.ids, data.origin.tolist(), data.lane.tolist(), data.s.tolist(),
-                     data.speed.tolist(), data.is_cav.tolist())
+                     data.speed.tolist(), data.length, data.is_cav.tolist())
 
-    def _observe_ttc(self, lane: np.ndarray, s: np.ndarray, speed: np.ndarray) -> None:
+    def _observe_ttc(self, lane: np.ndarray, s: np.ndarray, speed: np.ndarray, length: np.ndarray) -> None:
+        """The time to collision of every follower closing in on its leader in the same lane: the gap between the
+        leader's rear (its front less its own length) and the follower's front over the closing speed; a pair that
+        touches or overlaps (a gap of 0 or less, as in a collision) has a TTC of 0 whatever the speeds."""
         if len(s) < 2:
             return
         order = np.lexsort((s, lane))
-        lane_o, s_o, v_o = lane[order], s[order], speed[order]
+        lane_o, s_o, v_o, length_o = lane[order], s[order], speed[order], length[order]
         same = lane_o[1:] == lane_o[:-1]
-        gap = s_o[1:] - s_o[:-1] - 5.0  # leader's front minus follower's front minus a 5 m car
+        gap = s_o[1:] - s_o[:-1] - length_o[1:]  # leader's front minus follower's front minus the leader's length
         closing = v_o[:-1] - v_o[1:]
-        mask = same & (closing > 0)
+        touching = same & (gap <= 0)
+        mask = same & (closing > 0) | touching
         if mask.any():
-            ttc = gap[mask] / closing[mask]
+            ttc = np.where(touching[mask], 0.0, gap[mask] / np.where(touching[mask], 1.0, closing[mask]))
             self.min_ttc = min(self.min_ttc, float(ttc.min()))
             self.low_ttc_steps += int((ttc < TTC_LOW).sum())
 

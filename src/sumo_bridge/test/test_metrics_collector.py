@@ -15,6 +15,7 @@ from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, MetricsCollec
 
 MOVES = FuelModel.load()
 DT = 0.02
+CAR = 5.0  # m, the vehicles' length in the hand-built traces
 
 
 def _run(collector: MetricsCollector, steps: range, vehicles) -> None:
@@ -22,7 +23,7 @@ def _run(collector: MetricsCollector, steps: range, vehicles) -> None:
     for step in steps:
         rows = vehicles(step)
         collector.observe(step, [r[0] for r in rows], [r[1] for r in rows], [r[2] for r in rows],
-                          [r[3] for r in rows], [r[4] for r in rows], [r[5] for r in rows])
+                          [r[3] for r in rows], [r[4] for r in rows], [CAR] * len(rows), [r[5] for r in rows])
 
 
 def test_distance_time_and_average_speed_per_class_in_miles_and_hours():
@@ -74,6 +75,21 @@ def test_ttc_is_the_closing_pair_in_one_lane_with_a_5_m_car():
     assert math.isinf(MetricsCollector(DT, 89.0).result(MOVES)["safety"]["min_ttc_s"])
 
 
+def test_ttc_gaps_are_from_each_leaders_own_length_and_touching_vehicles_have_a_ttc_of_0():
+    # a truck 12 m long at s = 40 (its rear at 28 m), 5 m/s; a follower at 20 m, 9 m/s: gap 8 m, closing 4: 2 s
+    truck = MetricsCollector(DT, 89.0)
+    truck.observe(0, ["a", "t"], [0, 0], [0, 0], [20.0, 40.0], [9.0, 5.0], [4.0, 12.0], [False, False])
+    assert truck.result(MOVES)["safety"]["min_ttc_s"] == pytest.approx(2.0)
+    # two vehicles driven into each other: the follower's front 1 m into the leader's rear, then touching (gap 0),
+    # then the leader pulling away while still overlapping: TTC 0 in each step, never negative, each step counted
+    crash = MetricsCollector(DT, 89.0)
+    for step, (s_follow, v_follow, v_lead) in enumerate(((36.0, 8.0, 2.0), (35.0, 8.0, 2.0), (36.0, 1.0, 3.0))):
+        crash.observe(step, ["f", "l"], [0, 0], [0, 0], [s_follow, 40.0], [v_follow, v_lead], [5.0, 5.0],
+                      [True, False])
+    safety = crash.result(MOVES)["safety"]
+    assert safety["min_ttc_s"] == 0.0 and safety["low_ttc_vehicle_steps"] == 3
+
+
 def test_ttc_pairs_vehicles_of_one_lane_only_whatever_lies_between_them_in_the_other():
     # lane 0: a (0 m, 10 m/s) behind b (25 m, 5 m/s): gap 20 m, closing 5 m/s, TTC 4 s. Lane 1: c (10 m, 2 m/s)
     # between them in s, behind d (100 m, 20 m/s): opening. Sorted by lane then s, b and c are neighbours with
@@ -112,7 +128,7 @@ def test_the_trace_of_a_vehicle_is_its_mean_speed_in_each_second_it_was_seen_in(
     for step in range(10):
         ids = [v for v in ("a", "b") if step in speeds[v]]
         collector.observe(step, ids, [0] * len(ids), [0] * len(ids), [step * 2.0] * len(ids),
-                          [speeds[v][step] for v in ids], [True] * len(ids))
+                          [speeds[v][step] for v in ids], [CAR] * len(ids), [True] * len(ids))
     # a: (1 + 3) / 2 = 2, (4 + 4 + 6 + 6) / 4 = 5, (10 + 12) / 2 = 11 (the second under way); b: 16 / 4 = 4
     assert collector.traces == {"a": [2.0, 5.0, 11.0], "b": [4.0]}
     # positions: the vehicle's first step of each second (t = 0.5, 1.0, 2.0 s for a)
@@ -129,7 +145,7 @@ def test_zone_end_waits_of_any_vehicle_and_of_cavs():
         human_speed = 0.0 if step <= 100 else 2.0
         cav_speed = 0.0 if 10 <= step <= 60 else 2.0
         collector.observe(step, ["ramp.1", "ramp.2"], [1, 1], [-1, -1], [199.0, 190.0], [human_speed, cav_speed],
-                          [False, True])
+                          [CAR, CAR], [False, True])
     safety = collector.result(MOVES)["safety"]
     assert safety["max_zone_end_wait_s"] == pytest.approx(2.0)
     assert safety["cav_max_zone_end_wait_s"] == pytest.approx(1.0)
@@ -139,7 +155,7 @@ def test_zone_end_waits_of_any_vehicle_and_of_cavs():
     for step in range(12):
         speed = {"ramp.1": 0.1, "ramp.2": 0.0, "main.1": 0.0, "ramp.3": 0.0 if step % 6 < 4 else 1.0}
         collector.observe(step, list(rows), [1, 1, 0, 1], [r[0] for r in rows.values()],
-                          [r[1] for r in rows.values()], [speed[v] for v in rows], [True] * 4)
+                          [r[1] for r in rows.values()], [speed[v] for v in rows], [CAR] * 4, [True] * 4)
     safety = collector.result(MOVES)["safety"]
     # ramp.3 stands in steps 0-3 and 6-9: each wait lasts 3 steps (0.75 s), the second does not add to the first
     assert safety["max_zone_end_wait_s"] == pytest.approx(0.75) == safety["cav_max_zone_end_wait_s"]
@@ -150,16 +166,19 @@ def test_a_collector_may_start_in_the_middle_of_a_second():
     # a bag or a run observed from step 7 on (4 steps per second): its first second is partial, like a vehicle's
     collector = MetricsCollector(0.25, 89.0)
     for step in range(7, 10):
-        collector.observe(step, ["a"], [0], [0], [float(step)], [float(step)], [False])
+        collector.observe(step, ["a"], [0], [0], [float(step)], [float(step)], [CAR], [False])
     assert collector.traces == {"a": [7.0, 8.5]}
 
 
-def test_ttc_skips_pairs_that_are_not_closing_even_when_they_overlap():
-    # the same speed 3 m apart (a 5 m car: -2 m of gap, as in a lane change): no TTC at all; closing at 0.5 m/s
-    # over 10 m: 20 s; exactly 1.5 s (7.5 m at 5 m/s) is not below 1.5 s
+def test_ttc_skips_pairs_that_are_not_closing_unless_they_overlap():
+    # the same speed 8 m apart (a 5 m car: 3 m of gap): no TTC at all; 3 m apart (-2 m of gap: overlapping, a
+    # collision): TTC 0; closing at 0.5 m/s over 10 m: 20 s; exactly 1.5 s (7.5 m at 5 m/s) is not below 1.5 s
     collector = MetricsCollector(DT, 89.0)
-    _run(collector, range(1), lambda k: [("a", 0, 0, 0.0, 10.0, False), ("b", 0, 0, 3.0, 10.0, False)])
+    _run(collector, range(1), lambda k: [("a", 0, 0, 0.0, 10.0, False), ("b", 0, 0, 8.0, 10.0, False)])
     assert collector.result(MOVES)["safety"]["min_ttc_s"] == math.inf
+    overlapping = MetricsCollector(DT, 89.0)
+    _run(overlapping, range(1), lambda k: [("a", 0, 0, 0.0, 10.0, False), ("b", 0, 0, 3.0, 10.0, False)])
+    assert overlapping.result(MOVES)["safety"]["min_ttc_s"] == 0.0
     slow = MetricsCollector(DT, 89.0)
     _run(slow, range(1), lambda k: [("a", 0, 0, 0.0, 10.5, False), ("b", 0, 0, 15.0, 10.0, False)])
     assert slow.result(MOVES)["safety"]["min_ttc_s"] == pytest.approx(20.0)
@@ -193,7 +212,7 @@ def test_the_bridges_step_data_is_observed_as_its_columns(tmp_path):
     for step in range(120):
         ids, origin, lane = ["main.1", "ramp.1", "ramp.2"], [0, 1, 1], [0, -1 if step < 60 else 0, -1]
         s, speed = [10.0 + 0.3 * step, 40.0 + 0.2 * step, 85.0], [15.0, 10.0 if step % 3 else 0.0, 0.0]
-        by_columns.observe(step, ids, origin, lane, s, speed, [False, False, True])
+        by_columns.observe(step, ids, origin, lane, s, speed, [CAR] * 3, [False, False, True])
         by_data.observe_data(_step_data(step, ids, origin, lane, s, speed, [False, False, True]))
     assert by_data.result(MOVES) == by_columns.result(MOVES) and by_data.traces == by_columns.traces
     assert by_data.result(MOVES)["safety"]["cav_max_zone_end_wait_s"] == pytest.approx(119 * DT)  # ramp.2, a CAV
@@ -248,7 +267,7 @@ def test_waits_of_humans_only_leave_the_cavs_at_zero_and_one_step_per_second_wor
     collector = MetricsCollector(1.0, 89.0)  # one step per second: each step is its own second
     for step in range(4):
         collector.observe(step, ["ramp.1", "main.1"], [1, 0], [-1, 0], [85.0, 10.0 * step], [0.0, 10.0 + step],
-                          [False, True])
+                          [CAR, CAR], [False, True])
     safety = collector.result(MOVES)["safety"]
     assert safety["max_zone_end_wait_s"] == 3.0 and safety["cav_max_zone_end_wait_s"] == 0.0
     assert collector.traces["main.1"] == [10.0, 11.0, 12.0, 13.0]
