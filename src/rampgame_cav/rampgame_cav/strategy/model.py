@@ -17,7 +17,7 @@ import math
 from dataclasses import dataclass, field
 from enum import IntEnum
 
-from rampgame_wire.enums import GameType, Origin, Role, V2VKind
+from rampgame_wire.enums import LANE_RAMP, GameType, Origin, Role, V2VKind  # noqa: F401 (LANE_RAMP: see above)
 from rampgame_wire.records import V2VMessage
 
 
