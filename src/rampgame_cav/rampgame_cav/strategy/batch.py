@@ -22,7 +22,6 @@ reference, and the path of plug-in strategies.
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING
 
@@ -31,7 +30,6 @@ import numpy as np
 from rampgame_cav.strategy.batch_kernels import (MEMORY_COLUMNS, OWNER, TRACK, follow_and_screen, load_kernels,
                                                  update_tracks)
 from rampgame_cav.strategy.config import StrategyConfig
-from rampgame_cav.strategy.consensus import stop_before_acceleration
 from rampgame_cav.strategy.game_theory import GameTheoryStrategy, free_road_decision
 from rampgame_cav.strategy.model import Decision, Detection, Geometry, Observation, V2VMessage
 from rampgame_cav.strategy.rows import CavRows, Inbox, RadarRows, detections_of, ego_of
@@ -121,8 +119,8 @@ class GameTheoryBatch:
         # an unmerged ramp CAV also decides its merge (module 6) in the acceleration lane, and brakes for the
         # end of the zone when that binds
         clamped, in_conflict, merging = acceleration.tolist(), in_conflict.tolist(), merging.tolist()
-        unmerged, mainline_right, lanes = unmerged.tolist(), mainline_right.tolist(), ego_lane.tolist()
-        zone, coasted_from = geometry.merge_zone_length, coasted_from.tolist()
+        in_games = (unmerged | mainline_right).tolist()
+        lanes, coasted_from = ego_lane.tolist(), coasted_from.tolist()
 
         decisions = []
         for i, vehicle_id in enumerate(cavs.vehicle_id):
@@ -130,13 +128,10 @@ class GameTheoryBatch:
             if strategy is None:
                 strategy = self.strategies[vehicle_id] = GameTheoryStrategy(cfg)
             v2v = inbox.get(vehicle_id, NO_MESSAGES)
-            playing = (unmerged[i] or mainline_right[i]) and (in_conflict[i] or _invited(v2v))
-            if unmerged[i] and not playing:
-                playing = merging[i] or stop_before_acceleration(cfg, float(ego_speed[i]),
-                                                                 zone - float(ego_s[i])) != math.inf
-            if not playing:  # no competitor, no merge yet: decide_tracked would follow the lane (free-road decision)
+            if not (merging[i] or in_games[i] and (in_conflict[i] or _invited(v2v))):
+                # no competitor, no merge yet: decide_tracked would follow the lane (the free-road decision)
                 strategy.observe(step, lanes[i], v2v)
-                decisions.append(free_road_decision(clamped[i], v2v))
+                decisions.append(free_road_decision(clamped[i], v2v) if v2v else Decision(clamped[i]))
                 continue
             own = detections_of(radar, i)
             tracked = own + tuple(Detection(self._ids[int(c_track[j])], int(c_lane[j]), float(c_distance[j]),

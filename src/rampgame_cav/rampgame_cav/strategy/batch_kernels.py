@@ -15,7 +15,7 @@ from numba import njit
 
 from rampgame_cav.strategy.conflict import stays_clear
 from rampgame_cav.strategy.consensus import (clamp_acceleration, consensus_acceleration,
-                                             speed_tracking_acceleration)
+                                             speed_tracking_acceleration, stop_before_acceleration)
 from rampgame_wire.enums import LANE_RAMP
 
 RAMP = int(LANE_RAMP)
@@ -104,7 +104,8 @@ def follow_and_screen(config, zone: float, ego_lane: np.ndarray, ego_s: np.ndarr
     Returns per CAV: its acceleration in its own lane (speed tracking limited by Eq. 1 behind the nearest row
     ahead in its lane, the first one on a tie; clamped), whether a row is in conflict with it (Eq. 2; a row
     competes when it is in the lane the ego merges with, ahead of the end of the zone), whether it is an unmerged
-    ramp CAV, a mainline right-lane CAV in the zone, and an unmerged one in the acceleration lane (merging)."""
+    ramp CAV, a mainline right-lane CAV in the zone, and an unmerged one that decides its merge whatever its
+    conflicts (module 6): in the acceleration lane, or braking for the end of the zone where that binds."""
     n = len(ego_lane)
     acceleration = np.empty(n)
     in_conflict = np.zeros(n, dtype=np.bool_)
@@ -114,7 +115,7 @@ def follow_and_screen(config, zone: float, ego_lane: np.ndarray, ego_s: np.ndarr
         s, v, own_lane = ego_s[i], ego_speed[i], ego_lane[i]
         unmerged[i] = own_lane == RAMP and s < zone
         mainline_right[i] = own_lane == 0 and s < zone
-        merging[i] = unmerged[i] and s >= 0.0
+        merging[i] = unmerged[i] and (s >= 0.0 or stop_before_acceleration(config, v, zone - s) != np.inf)
         rivals = 0 if unmerged[i] else RAMP  # the lane whose vehicles compete with the ego
         nearest, leader_distance, leader_rate, leader_length = False, 0.0, 0.0, 0.0
         total = count[i] + coasted_from[i + 1] - coasted_from[i]

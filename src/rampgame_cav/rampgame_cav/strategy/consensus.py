@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import math
+
 from numba.extending import register_jitable
 
 from rampgame_cav.strategy.config import StrategyConfig
@@ -35,6 +37,7 @@ def clamp_acceleration(config: StrategyConfig, acceleration: float) -> float:
     return min(config.accel_max, max(config.accel_min, acceleration))
 
 
+@register_jitable
 def stop_before_acceleration(config: StrategyConfig, speed: float, distance: float) -> float:
     """Braking that stops the ego ``zone_end_margin`` before a point ``distance`` ahead.
 
@@ -45,4 +48,4 @@ def stop_before_acceleration(config: StrategyConfig, speed: float, distance: flo
     if room <= 0.0:
         return config.accel_min
     needed = speed * speed / (2.0 * room)
-    return -needed if needed >= config.comfortable_decel else float("inf")
+    return -needed if needed >= config.comfortable_decel else math.inf
