@@ -28,7 +28,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 MESSAGES = "src/rampgame_msgs"
-NOT_COMPARED = ("wall_time_s", "software")  # metrics that differ between any two runs or versions
+NOT_COMPARED = ("wall_time_s", "software", "code")  # metrics that differ between any two runs or versions
 
 
 def run_one(demand: float, penetration: float, duration: float) -> None:

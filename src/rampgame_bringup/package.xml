@@ -10,6 +10,7 @@
   <exec_depend>rampgame_run</exec_depend>
   <exec_depend>rampgame_experiments</exec_depend>
   <exec_depend>rampgame_learning</exec_depend>
+  <exec_depend>launch</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -12,7 +12,8 @@
   <exec_depend>rampgame_wire</exec_depend>
   <exec_depend>rampgame_fuel</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
-  <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-numba</exec_depend>
+  <exec_depend>rcl_interfaces</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

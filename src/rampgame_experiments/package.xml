@@ -13,6 +13,11 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
+  <exec_depend>rampgame_cav</exec_depend>
+  <exec_depend>rampgame_fuel</exec_depend>
+  <exec_depend>sumo_bridge</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

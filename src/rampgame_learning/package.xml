@@ -13,6 +13,8 @@
   <exec_depend>rampgame_wire</exec_depend>
   <exec_depend>rampgame_fuel</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-gymnasium-pip</exec_depend>
+  <exec_depend>python3-sklearn</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 

@@ -10,15 +10,14 @@
   <exec_depend>rampgame_cav</exec_depend>
   <exec_depend>sumo_bridge</exec_depend>
   <exec_depend>rampgame_observers</exec_depend>
-  <exec_depend>rampgame_msgs</exec_depend>
   <exec_depend>rampgame_wire</exec_depend>
   <exec_depend>rampgame_fuel</exec_depend>
   <exec_depend>rclpy</exec_depend>
-  <exec_depend>visualization_msgs</exec_depend>
-  <exec_depend>std_msgs</exec_depend>
-  <exec_depend>geometry_msgs</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>ament_index_python</exec_depend>
+  <exec_depend>launch</exec_depend>
+  <exec_depend>launch_ros</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
 
