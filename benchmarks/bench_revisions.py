@@ -95,8 +95,22 @@ def main() -> None:
         ours, theirs = (statistic(r["cpu_s"] for r in results[k]) for k in results)
         print(f"{name} cpu: working tree {ours:.2f} s, {args.base} {theirs:.2f} s; "
               f"{args.base} / working tree = {theirs / ours:.3f}")
-    same = all(r["metrics"] == results["working tree"][0]["metrics"] for rs in results.values() for r in rs)
-    print(f"metrics.json of the two versions: {'identical' if same else 'DIFFERENT'}")
+    reference = results["working tree"][0]["metrics"]
+    differing = sorted({key for rs in results.values() for r in rs for key in _differences(reference, r["metrics"])})
+    print("metrics.json of the two versions: " + ("identical" if not differing else
+                                                   "DIFFERENT in " + ", ".join(differing)))
+
+
+def _differences(a: dict, b: dict, prefix: str = "") -> list[str]:
+    """The keys (dotted, into nested sections) whose values differ between two metrics.json."""
+    keys = []
+    for key in sorted(set(a) | set(b)):
+        x, y = a.get(key), b.get(key)
+        if isinstance(x, dict) and isinstance(y, dict):
+            keys += _differences(x, y, f"{prefix}{key}.")
+        elif x != y:
+            keys.append(f"{prefix}{key}")
+    return keys
 
 
 if __name__ == "__main__":

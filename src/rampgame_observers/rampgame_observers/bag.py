@@ -2,8 +2,9 @@
 
 Messages are written as the CDR bytes rclpy serialises (no re-encoding), with their full
 message definitions, so ``ros2 bag info/play``, Foxglove and the ``mcap`` tools open the
-bag. The writer is closed by its context manager and the MCAP file written chunk by chunk,
-so a bag cut short by a crash up to its last chunk still reads (tests/test_bag.py).
+bag. A bag is whole once its writer is closed (the recorder closes it on shutdown, SIGINT and SIGTERM included):
+rosbags writes ``metadata.yaml`` and the MCAP file's chunks and summary then, so the bag of a process killed
+outright is unreadable, and :func:`read_messages` says so (``test/test_bag.py``).
 """
 
 from __future__ import annotations
@@ -61,10 +62,15 @@ def read_messages(path: Path, topics: list[str]):
     try:
         reader = Reader(path)
         reader.open()
+    except FileNotFoundError as error:
+        raise ValueError(f"{path} is not a readable rosbag2 folder: no metadata.yaml (a recording whose writer was "
+                         "never closed, its process killed, or not a bag at all)") from error
     except (ReaderError, KeyError, TypeError, ValueError) as error:  # rosbags' reading of a malformed metadata.yaml
         raise ValueError(f"{path} is not a readable rosbag2 folder: {error or type(error).__name__}") from error
     try:
         connections = [c for c in reader.connections if c.topic in topics]
+        if not connections:  # rosbags reads every connection when given none
+            return
         for connection, timestamp, raw in reader.messages(connections=connections):
             yield connection.topic, timestamp, store.deserialize_cdr(raw, connection.msgtype)
     finally:

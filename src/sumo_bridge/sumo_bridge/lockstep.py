@@ -10,7 +10,7 @@ A recorder paces the bridge (:class:`RecorderWindow`): the bridge stays within `
 last step the recorder holds whole, and gives a recorder up that stays silent too long. Before step 0
 the bridge waits for its readers and the agents' command writers by name (:class:`StartupGate`), so a
 reader nobody expects (a monitoring tool) cannot stand in for one it waits for. Time comes from an
-injected clock: the tests drive every fault without DDS (``test/test_lockstep.py``).
+injected clock: the tests drive every fault without DDS (``test/test_bridge_lockstep.py``).
 """
 
 from __future__ import annotations
