@@ -1,14 +1,17 @@
-"""The layers say what they are: no import cycle, pure layers free of ROS and SUMO, analysis without SUMO.
+"""The layers say what they are: the import rules of docs/architecture.md, read from its table, and no cycle.
 
 The import graph is read from the sources (every ``import`` and ``from ... import``, also inside functions:
-a late import is still a dependency), so a violation fails here before it reaches a machine without ROS.
+a late import is still a dependency) of src/'s packages, benchmarks/ and examples/, so a violation fails here
+before it reaches a machine without ROS. Each rule of the table is also broken by hand, to show it would fail.
 """
 
 from __future__ import annotations
 
 import ast
+import re
 import subprocess
 import sys
+from dataclasses import dataclass
 from pathlib import Path
 
 import pytest
@@ -16,20 +19,20 @@ import pytest
 from conftest import REPO
 
 SRC = REPO / "src"
-# what must run without ROS and without SUMO: the strategy, the lockstep policy of both sides, the records,
-# the enums, the configurations, the partitions and the fuel model
-PURE = ("rampgame_cav.strategy", "rampgame_cav.lockstep", "sumo_bridge.lockstep", "rampgame_wire.records",
-        "rampgame_wire.enums", "rampgame_wire.partitions", "rampgame_wire.config", "rampgame_fuel")
-FORBIDDEN = ("rclpy", "libsumo", "traci", "sumolib", "sumo_bridge", "rampgame_msgs")
+RULES_DOC = REPO / "docs" / "architecture.md"
+EVERY_MODULE = "*"
 
 
 def _modules() -> dict[str, Path]:
+    """Module name -> source: src/'s packages (``pkg.module``), benchmarks/ and examples/ (``benchmarks.name``)."""
     modules = {}
     for package in SRC.iterdir():
         root = package / package.name
         for path in root.rglob("*.py") if root.is_dir() else ():
             parts = path.relative_to(package).with_suffix("").parts
             modules[".".join(parts[:-1] if parts[-1] == "__init__" else parts)] = path
+    for folder in ("benchmarks", "examples"):
+        modules.update({f"{folder}.{path.stem}": path for path in (REPO / folder).glob("*.py")})
     return modules
 
 
@@ -48,37 +51,90 @@ def _imports(path: Path) -> set[str]:
     return names
 
 
+IMPORTS = {module: _imports(path) for module, path in MODULES.items()}
+
+
 def _project_edges() -> dict[str, set[str]]:
     """Module -> the project modules it imports (a package's ``__init__`` counts as the package)."""
-    return {module: {name for name in _imports(path) if name in MODULES and name != module}
-            for module, path in MODULES.items()}
+    return {module: {name for name in IMPORTS[module] if name in MODULES and name != module} for module in MODULES}
 
 
-def test_the_project_has_its_packages_modules():
+def _within(name: str, patterns: tuple[str, ...]) -> bool:
+    return any(p == EVERY_MODULE or name == p or name.startswith(p + ".") for p in patterns)
+
+
+@dataclass(frozen=True)
+class Rule:
+    """One row of docs/architecture.md's import rules."""
+
+    name: str
+    modules: tuple[str, ...]
+    excepted: tuple[str, ...]
+    kind: str  # "only" (the standard library, ``imports`` and the row's modules) or "never" (not ``imports``)
+    imports: tuple[str, ...]
+
+    def applies_to(self, module: str) -> bool:
+        return _within(module, self.modules) and not _within(module, self.excepted)
+
+    def allows(self, name: str) -> bool:
+        if self.kind == "never":
+            return not _within(name, self.imports)
+        top = name.split(".")[0]
+        return top in sys.stdlib_module_names or top == "__future__" or _within(name, self.imports + self.modules)
+
+    def breaches(self, imports: dict[str, set[str]]) -> list[str]:
+        """Each ``module imports name`` that breaks this rule."""
+        return [f"{self.name}: {module} imports {name}" for module in sorted(imports) if self.applies_to(module)
+                for name in sorted(imports[module]) if not self.allows(name)]
+
+
+def read_rules(text: str) -> list[Rule]:
+    """The rows between the ``import rules`` markers of docs/architecture.md."""
+    table = text.split("<!-- import rules: begin -->")[1].split("<!-- import rules: end -->")[0]
+    rules = []
+    for line in table.strip().splitlines()[2:]:  # the header and its rule
+        name, modules, excepted, kind, imports = (cell.strip() for cell in line.strip().strip("|").split("|"))
+        names = [tuple(re.findall(r"`([^`]+)`", cell)) for cell in (modules, excepted, imports)]
+        if kind not in ("only", "never") or not names[0]:
+            raise ValueError(f"malformed import rule: {line}")
+        rules.append(Rule(name, names[0], names[1], kind, names[2]))
+    return rules
+
+
+RULES = read_rules(RULES_DOC.read_text())
+
+
+def test_the_project_has_its_packages_modules_and_its_rules():
     assert {"rampgame_cav.strategy.game_theory", "sumo_bridge.lockstep", "rampgame_fuel.movestar",
-            "rampgame_observers.recorder_node", "rampgame_run.graph"} <= set(MODULES)
+            "rampgame_observers.recorder_node", "rampgame_run.graph", "benchmarks.bench_direct",
+            "examples.my_strategy"} <= set(MODULES)
+    assert len(RULES) >= 12
+    for rule in RULES:  # every module a rule names exists (a renamed module cannot leave a rule that binds nothing)
+        assert all(p == EVERY_MODULE or any(_within(m, (p,)) for m in MODULES)
+                   for p in rule.modules + rule.excepted), rule.name
 
 
-# What each package may not import, by job (docs/architecture.md): the nodes and what they stand on know nothing of
-# runs, experiments, learning or the command; one run knows nothing of what is made of runs; the experiments and
-# the learning bench stand side by side on runs; the command (rampgame_bringup) is imported by nobody.
-HARNESS = ("rampgame_run", "rampgame_experiments", "rampgame_learning", "rampgame_bringup")
-NEVER_IMPORTS = {
-    **{package: HARNESS for package in ("rampgame_wire", "rampgame_fuel", "sumo_bridge", "rampgame_cav",
-                                        "rampgame_observers")},
-    "rampgame_run": ("rampgame_experiments", "rampgame_learning", "rampgame_bringup"),
-    "rampgame_experiments": ("rampgame_learning", "rampgame_bringup"),
-    "rampgame_learning": ("rampgame_experiments", "rampgame_bringup"),
-}
+@pytest.mark.parametrize("rule", RULES, ids=lambda r: r.name)
+def test_the_code_keeps_the_rule(rule):
+    breaches = rule.breaches(IMPORTS)
+    assert not breaches, "\n".join(breaches)
 
 
-@pytest.mark.parametrize("package", sorted(NEVER_IMPORTS))
-def test_a_package_imports_nothing_above_its_job(package):
-    offenders = [f"{module} imports {name}" for module, path in MODULES.items()
-                 if module.split(".")[0] == package
-                 for name in sorted(_imports(path)) if name.split(".")[0] in NEVER_IMPORTS[package]]
-    assert not offenders, "\n".join(offenders)
-    assert {m.split(".")[0] for m in MODULES} >= set(NEVER_IMPORTS)  # every package of the rules exists
+@pytest.mark.parametrize("rule", RULES, ids=lambda r: r.name)
+def test_a_module_made_to_break_the_rule_fails_it(rule):
+    # a temporary module inside the rule's first modules (or any module, for "every module"), importing across
+    # its line: a name the rule forbids, or for an "only" rule, ROS itself
+    inside = "rampgame_cav.violation" if rule.modules[0] == EVERY_MODULE else f"{rule.modules[0]}.violation"
+    assert rule.applies_to(inside), rule.name
+    crossing = rule.imports[0] if rule.kind == "never" else "rclpy.node"
+    assert rule.breaches({inside: {crossing}}) == [f"{rule.name}: {inside} imports {crossing}"]
+    assert rule.breaches({inside: {"math", "__future__"}}) == []  # the standard library is never a breach
+
+
+def test_a_malformed_rule_is_an_error():
+    with pytest.raises(ValueError, match="malformed import rule"):
+        read_rules("<!-- import rules: begin -->\n| a | b | c | d | e |\n|---|\n| x | `m` | | sometimes | `y` |\n"
+                   "<!-- import rules: end -->")
 
 
 def test_the_bringup_is_how_the_system_starts_and_holds_no_library_code():
@@ -108,34 +164,6 @@ def test_no_import_cycle_among_the_projects_modules():
     real = [c for c in cycles if not all(m == c[0] or m.startswith(c[0] + ".") or c[0].startswith(m + ".")
                                          for m in c)]
     assert not real, "\n".join(" -> ".join(c) for c in real)
-
-
-def _reachable(start: str, edges: dict[str, set[str]]) -> set[str]:
-    seen, todo = set(), [start]
-    while todo:
-        module = todo.pop()
-        if module in seen:
-            continue
-        seen.add(module)
-        todo.extend(edges.get(module, ()))
-        # importing a.b.c runs a/__init__ and a/b/__init__ first
-        parts = module.split(".")
-        todo.extend(".".join(parts[:i]) for i in range(1, len(parts)) if ".".join(parts[:i]) in MODULES)
-    return seen
-
-
-@pytest.mark.parametrize("layer", PURE)
-def test_a_pure_layer_imports_neither_ros_nor_sumo_even_indirectly(layer):
-    edges = _project_edges()
-    starts = [m for m in MODULES if m == layer or m.startswith(layer + ".")]
-    assert starts, layer
-    offenders = []
-    for start in starts:
-        for module in _reachable(start, edges):
-            bad = sorted(name for name in _imports(MODULES[module])
-                         if name.split(".")[0] in FORBIDDEN and not name.startswith(layer))
-            offenders += [f"{start} -> {module} imports {name}" for name in bad]
-    assert not offenders, "\n".join(offenders)
 
 
 def test_a_bag_is_analysed_without_sumo_installed(tmp_path):
