@@ -97,8 +97,8 @@ def main() -> None:
               f"{args.base} / working tree = {theirs / ours:.3f}")
     reference = results["working tree"][0]["metrics"]
     differing = sorted({key for rs in results.values() for r in rs for key in _differences(reference, r["metrics"])})
-    print("metrics.json of the two versions: " + ("identical" if not differing else
-                                                   "DIFFERENT in " + ", ".join(differing)))
+    verdict = "identical" if not differing else "DIFFERENT in " + ", ".join(differing)
+    print(f"metrics.json of the two versions: {verdict}")
 
 
 def _differences(a: dict, b: dict, prefix: str = "") -> list[str]:
