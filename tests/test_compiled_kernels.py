@@ -8,12 +8,15 @@ import pytest
 
 from rampgame_cav.strategy import batch as batch_module
 from rampgame_run.direct import DirectAgents, run_direct
+from sumo_bridge import metrics as metrics_module
 from sumo_bridge import radar as radar_module
+from sumo_bridge.metrics import MetricsCollector
 from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.scenario_run import ScenarioRun
 
 KERNELS = ((batch_module, "update_tracks"), (batch_module, "follow_and_screen"),
-           (radar_module, "true_targets"), (radar_module, "detected_returns"))
+           (radar_module, "true_targets"), (radar_module, "detected_returns"),
+           (metrics_module, "observe_vehicles"), (metrics_module, "step_ttc"))
 
 
 def _same_bits(compiled: object, interpreted: object) -> bool:
@@ -28,7 +31,10 @@ def _comparing(kernel, calls: list[str], differing: list[str], name: str):
         copies = tuple(a.copy() if isinstance(a, np.ndarray) else a for a in args)
         compiled = kernel(*args)
         calls.append(name)
-        if not _same_bits(compiled, kernel.py_func(*copies)):
+        interpreted = kernel.py_func(*copies)
+        # the outputs, and the arrays a kernel updates in place
+        if not (_same_bits(compiled, interpreted) and all(_same_bits(a, b) for a, b in zip(args, copies)
+                                                          if isinstance(a, np.ndarray))):
             differing.append(name)
         return compiled
     return call
@@ -45,7 +51,8 @@ def test_every_kernel_call_of_a_congested_run_equals_its_interpreted_source(pene
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3400.0, duration=40.0, penetration=penetration,
                                         seed=3)
     core = ScenarioRun(scenario, tmp_path)
-    run_direct(core, DirectAgents(core))
+    collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
+    run_direct(core, DirectAgents(core), collector.observe_data)
     core.close()
     assert differing == []
     for _, name in KERNELS:  # every kernel ran on most of the run's steps

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
+from numba import njit
 
 from rampgame_wire.enums import LANE_RAMP, Origin
 from rampgame_wire.records import StepData
@@ -69,30 +70,164 @@ class _ClassTotals:
     time: ExactSum = field(default_factory=ExactSum)      # s, over the steps
 
 
+NO_LANE = -(1 << 30)  # the last lane of a vehicle not seen yet
+RAMP_LANE = int(LANE_RAMP)  # a plain integer, for the compiled kernel
+
+
+class _VehicleState:
+    """Every vehicle's per-step bookkeeping as arrays by its code (the kernels update them in place)."""
+
+    def __init__(self, capacity: int) -> None:
+        self.origin = np.full(capacity, -1, dtype=np.int64)     # where it entered (-1: not seen yet)
+        self.second_sum = np.zeros(capacity)                     # the current second's speeds, summed
+        self.second_steps = np.zeros(capacity, dtype=np.int64)   # and counted (0: not seen in this second)
+        self.stopped = np.zeros(capacity, dtype=np.bool_)        # below STOP_SPEED at its last step
+        self.stops = np.zeros(capacity, dtype=np.int64)
+        self.last_lane = np.full(capacity, NO_LANE, dtype=np.int64)
+        self.merged = np.zeros(capacity, dtype=np.bool_)
+        self.merge_s = np.zeros(capacity)                        # its front's s when it left the ramp's lane
+        self.waiting_since = np.full(capacity, -1, dtype=np.int64)  # first step of its zone-end wait (-1: none)
+
+    def grown(self, capacity: int) -> "_VehicleState":
+        """The same state with room for ``capacity`` vehicles."""
+        bigger = _VehicleState(capacity)
+        for name, values in vars(self).items():
+            getattr(bigger, name)[:len(values)] = values
+        return bigger
+
+
+@njit(cache=True)
+def observe_vehicles(step: int, codes: np.ndarray, origin: np.ndarray, lane: np.ndarray, s: np.ndarray,
+                     speed: np.ndarray, is_cav: np.ndarray, zone: float, origin_of: np.ndarray,
+                     second_sum: np.ndarray, second_steps: np.ndarray, stopped: np.ndarray, stops: np.ndarray,
+                     last_lane: np.ndarray, merged: np.ndarray, merge_s: np.ndarray, waiting_since: np.ndarray,
+                     max_waits: np.ndarray) -> np.ndarray:
+    """One step of every vehicle's bookkeeping (the state arrays by code, in place): its class when first seen,
+    the current second's speed sum, its stops (each standstill below ``STOP_SPEED`` counted once), where a ramp
+    vehicle left the ramp's lane, how long an unmerged one has stood within ``ZONE_END_REACH`` of the zone's end
+    (``max_waits``: the longest, any vehicle and CAVs only). Returns which rows are a vehicle's first step in
+    this second (a 1 Hz position is kept for them)."""
+    first_in_second = np.zeros(len(codes), dtype=np.bool_)
+    for i in range(len(codes)):
+        c, v, ln = codes[i], speed[i], lane[i]
+        if origin_of[c] < 0:
+            origin_of[c] = origin[i]
+        if second_steps[c] > 0:
+            second_sum[c] += v
+            second_steps[c] += 1
+        else:
+            second_sum[c], second_steps[c] = v, 1
+            first_in_second[i] = True
+        if v < STOP_SPEED:
+            if not stopped[c]:
+                stopped[c] = True
+                stops[c] += 1
+        else:
+            stopped[c] = False
+        if last_lane[c] == RAMP_LANE and ln != RAMP_LANE:
+            merged[c], merge_s[c] = True, s[i]
+        last_lane[c] = ln
+        if ln == RAMP_LANE and v < STOP_SPEED and s[i] >= zone - ZONE_END_REACH:
+            if waiting_since[c] < 0:
+                waiting_since[c] = step
+            waited = step - waiting_since[c]
+            max_waits[0] = max(max_waits[0], waited)
+            if is_cav[i]:
+                max_waits[1] = max(max_waits[1], waited)
+        else:
+            waiting_since[c] = -1
+    return first_in_second
+
+
+@njit(cache=True)
+def step_ttc(lane: np.ndarray, s: np.ndarray, speed: np.ndarray, length: np.ndarray) -> tuple[float, int]:
+    """The least time to collision of the step and how many pairs are below ``TTC_LOW``: every follower closing
+    in on its leader in the same lane, the gap from its front to the leader's rear (the leader's front less the
+    leader's own length) over the closing speed; a pair that touches or overlaps (a gap of 0 or less, as in a
+    collision) has a TTC of 0 whatever the speeds. (inf, 0) without such a pair."""
+    least, low = np.inf, 0
+    if len(s) < 2:
+        return least, low
+    by_s = np.argsort(s, kind="mergesort")  # then by lane, stably: sorted by (lane, s)
+    order = by_s[np.argsort(lane[by_s], kind="mergesort")]
+    for k in range(len(order) - 1):
+        follower, leader = order[k], order[k + 1]
+        if lane[follower] != lane[leader]:
+            continue
+        gap = s[leader] - s[follower] - length[leader]
+        closing = speed[follower] - speed[leader]
+        if gap <= 0:
+            ttc = 0.0
+        elif closing > 0:
+            ttc = gap / closing
+        else:
+            continue
+        least = min(least, ttc)
+        if ttc < TTC_LOW:
+            low += 1
+    return least, low
+
+
+def _load_kernels() -> None:
+    """Call the kernels once on the argument types the collector passes: loaded from numba's disk cache (or
+    compiled) before a run's first step."""
+    state, none, values = _VehicleState(1), np.zeros(0, dtype=np.int64), np.zeros(0)
+    observe_vehicles(0, none, none, none, values, values, np.zeros(0, dtype=np.bool_), 1.0, state.origin,
+                     state.second_sum, state.second_steps, state.stopped, state.stops, state.last_lane, state.merged,
+                     state.merge_s, state.waiting_since, np.zeros(2, dtype=np.int64))
+    step_ttc(none, values, values, values)
+
+
 class MetricsCollector:
-    """Accumulates one run's metrics step by step."""
+    """Accumulates one run's metrics step by step.
+
+    Every vehicle gets an integer code when first seen; its per-step bookkeeping (stops, merges, zone-end waits,
+    the current second's speeds) is kept in arrays by code and updated by the compiled :func:`observe_vehicles`,
+    the time to collision by :func:`step_ttc`; the exact per-class sums and the 1 Hz outputs stay here."""
 
     def __init__(self, step_length: float, merge_zone_length: float) -> None:
         self.step_length = step_length
         self.merge_zone_length = merge_zone_length
         self._per_second = max(1, round(1.0 / step_length))
         self._totals = {name: _ClassTotals() for name in CLASSES.values()}
-        self.origin: dict[str, int] = {}
+        self._codes: dict[str, int] = {}
+        self._ids: list[str] = []  # code -> vehicle id
+        self._state = _VehicleState(0)
         # per vehicle, one entry per second (the run's outputs, kept as C doubles: 32 bytes a vehicle-second, where
         # Python floats in tuples cost about 190)
         self._traces: dict[str, array] = {}                 # mean speed of each finished second
-        self._second_sum: dict[str, float] = {}             # the current second's speeds so far
-        self._second_steps: dict[str, int] = {}
         self._positions: dict[str, array] = {}              # t, s, lane at its first step of each second, flat
-        self.stops: dict[str, int] = {}
-        self._stopped: set[str] = set()
-        self._last_lane: dict[str, int] = {}
-        self.merge_s: dict[str, float] = {}
         self.min_ttc = math.inf
         self.low_ttc_steps = 0
-        self._waiting_since: dict[str, int] = {}  # vehicle standing at the zone end -> first step of the wait
-        self.max_zone_end_wait_steps = 0
-        self.cav_max_zone_end_wait_steps = 0  # the same, CAVs only (the strategy's liveness)
+        self._max_waits = np.zeros(2, dtype=np.int64)  # the longest zone-end wait (steps): any vehicle, CAVs only
+        _load_kernels()
+
+    @property
+    def origin(self) -> dict[str, int]:
+        """Every vehicle seen, by id: where it entered (:class:`~rampgame_wire.enums.Origin`)."""
+        return dict(zip(self._ids, self._state.origin[:len(self._ids)].tolist()))
+
+    @property
+    def stops(self) -> dict[str, int]:
+        """The vehicles that stopped (below ``STOP_SPEED``), by id: how many times."""
+        counts = self._state.stops[:len(self._ids)]
+        return {self._ids[code]: int(counts[code]) for code in np.flatnonzero(counts)}
+
+    @property
+    def merge_s(self) -> dict[str, float]:
+        """The ramp vehicles that merged, by id: their front's s at the step they left the ramp's lane."""
+        state = self._state
+        return {self._ids[code]: float(state.merge_s[code]) for code in np.flatnonzero(state.merged[:len(self._ids)])}
+
+    @property
+    def max_zone_end_wait_steps(self) -> int:
+        """The longest any vehicle stood at the end of the merging zone, in steps."""
+        return int(self._max_waits[0])
+
+    @property
+    def cav_max_zone_end_wait_steps(self) -> int:
+        """The same, CAVs only (the strategy's liveness)."""
+        return int(self._max_waits[1])
 
     def observe(self, step: int, ids: Sequence[str], origin: Sequence[int], lane: Sequence[int],
                 s: Sequence[float], speed: Sequence[float], length: Sequence[float], is_cav: Sequence[bool]) -> None:
@@ -100,47 +235,42 @@ class MetricsCollector:
         dt = self.step_length
         if step % self._per_second == 0:
             self._finish_second()
-        second_sum, second_steps = self._second_sum, self._second_steps
-        per_class: dict[int, list[float]] = {0: [], 1: []}
-        for i, vid in enumerate(ids):
-            o, v = int(origin[i]), float(speed[i])
-            self.origin.setdefault(vid, o)
-            per_class[o].append(v)
-            if vid in second_steps:
-                second_sum[vid] += v
-                second_steps[vid] += 1
-            else:
-                second_sum[vid], second_steps[vid] = v, 1
-                self._positions.setdefault(vid, array("d")).extend((step * dt, float(s[i]), int(lane[i])))
-            if v < STOP_SPEED:
-                if vid not in self._stopped:
-                    self._stopped.add(vid)
-                    self.stops[vid] = self.stops.get(vid, 0) + 1
-            else:
-                self._stopped.discard(vid)
-            previous = self._last_lane.get(vid)
-            ln = int(lane[i])
-            if previous == LANE_RAMP and ln != LANE_RAMP:
-                self.merge_s[vid] = float(s[i])
-            self._last_lane[vid] = ln
-            if ln == LANE_RAMP and v < STOP_SPEED and float(s[i]) >= self.merge_zone_length - ZONE_END_REACH:
-                waited = step - self._waiting_since.setdefault(vid, step)
-                self.max_zone_end_wait_steps = max(self.max_zone_end_wait_steps, waited)
-                if is_cav[i]:
-                    self.cav_max_zone_end_wait_steps = max(self.cav_max_zone_end_wait_steps, waited)
-            else:
-                self._waiting_since.pop(vid, None)
-        for o, speeds in per_class.items():
-            totals = self._totals[CLASSES[o]]
-            totals.distance.add(math.fsum(speeds) * dt)
+        codes = self._encode(ids)
+        origin_a, lane_a = np.asarray(origin, dtype=np.int64), np.asarray(lane, dtype=np.int64)
+        s_a, speed_a = np.asarray(s, dtype=np.float64), np.asarray(speed, dtype=np.float64)
+        state = self._state
+        first_in_second = observe_vehicles(
+            step, codes, origin_a, lane_a, s_a, speed_a, np.asarray(is_cav, dtype=np.bool_), self.merge_zone_length,
+            state.origin, state.second_sum, state.second_steps, state.stopped, state.stops, state.last_lane,
+            state.merged, state.merge_s, state.waiting_since, self._max_waits)
+        for i in np.flatnonzero(first_in_second).tolist():
+            self._positions.setdefault(ids[i], array("d")).extend((step * dt, float(s_a[i]), int(lane_a[i])))
+        for o, name in CLASSES.items():
+            speeds = speed_a[origin_a == o]
+            totals = self._totals[name]
+            totals.distance.add(math.fsum(speeds.tolist()) * dt)
             totals.time.add(len(speeds) * dt)
-        self._observe_ttc(np.asarray(lane), np.asarray(s), np.asarray(speed), np.asarray(length, dtype=np.float64))
+        ttc, low = step_ttc(lane_a, s_a, speed_a, np.asarray(length, dtype=np.float64))
+        self.min_ttc = min(self.min_ttc, ttc)
+        self.low_ttc_steps += low
+
+    def _encode(self, ids: Sequence[str]) -> np.ndarray:
+        codes = self._codes
+        for vehicle_id in ids:
+            if vehicle_id not in codes:
+                codes[vehicle_id] = len(self._ids)
+                self._ids.append(vehicle_id)
+        if len(self._ids) > len(self._state.origin):
+            self._state = self._state.grown(2 * len(self._ids))
+        return np.fromiter(map(codes.__getitem__, ids), dtype=np.int64, count=len(ids))
 
     def _finish_second(self) -> None:
         """Close the second that just ended: each vehicle seen in it gets its mean speed over it."""
-        for vid, total in self._second_sum.items():
-            self._traces.setdefault(vid, array("d")).append(total / self._second_steps[vid])
-        self._second_sum, self._second_steps = {}, {}
+        state = self._state
+        for code in np.flatnonzero(state.second_steps).tolist():
+            self._traces.setdefault(self._ids[code], array("d")).append(
+                float(state.second_sum[code]) / int(state.second_steps[code]))
+        state.second_steps[:] = 0
 
     @property
     def positions(self) -> dict[str, list[tuple[float, float, int]]]:
@@ -153,32 +283,14 @@ class MetricsCollector:
         """Each vehicle's 1 Hz speed trace (m/s): its mean speed in each second it was seen in, the second
         still under way included."""
         traces = {vid: list(trace) for vid, trace in self._traces.items()}
-        for vid, total in self._second_sum.items():
-            traces.setdefault(vid, []).append(total / self._second_steps[vid])
+        state = self._state
+        for code in np.flatnonzero(state.second_steps).tolist():
+            traces.setdefault(self._ids[code], []).append(float(state.second_sum[code]) / int(state.second_steps[code]))
         return traces
 
     def observe_data(self, data: StepData) -> None:
         """One step of the bridge's own data."""
-        self.observe(data.step, data.ids, data.origin.tolist(), data.lane.tolist(), data.s.tolist(),
-                     data.speed.tolist(), data.length, data.is_cav.tolist())
-
-    def _observe_ttc(self, lane: np.ndarray, s: np.ndarray, speed: np.ndarray, length: np.ndarray) -> None:
-        """The time to collision of every follower closing in on its leader in the same lane: the gap between the
-        leader's rear (its front less its own length) and the follower's front over the closing speed; a pair that
-        touches or overlaps (a gap of 0 or less, as in a collision) has a TTC of 0 whatever the speeds."""
-        if len(s) < 2:
-            return
-        order = np.lexsort((s, lane))
-        lane_o, s_o, v_o, length_o = lane[order], s[order], speed[order], length[order]
-        same = lane_o[1:] == lane_o[:-1]
-        gap = s_o[1:] - s_o[:-1] - length_o[1:]  # leader's front minus follower's front minus the leader's length
-        closing = v_o[:-1] - v_o[1:]
-        touching = same & (gap <= 0)
-        mask = same & (closing > 0) | touching
-        if mask.any():
-            ttc = np.where(touching[mask], 0.0, gap[mask] / np.where(touching[mask], 1.0, closing[mask]))
-            self.min_ttc = min(self.min_ttc, float(ttc.min()))
-            self.low_ttc_steps += int((ttc < TTC_LOW).sum())
+        self.observe(data.step, data.ids, data.origin, data.lane, data.s, data.speed, data.length, data.is_cav)
 
     def write_trajectories(self, path: Path) -> None:
         """The 1 Hz trajectories of every vehicle, a row per second it was seen in: time, s and lane at its first
