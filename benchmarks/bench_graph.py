@@ -3,8 +3,10 @@
 Runs one scenario (default: congested 3400 veh/h, 100 % CAVs, seed 1) in direct mode, as the
 composed graph (every node in one process on one executor) and as separate processes, all in
 this one invocation (this machine is shared: only ratios within one invocation mean much), and
-prints steps per second, the real-time factor and each wall time's ratio to direct mode's. The
-graphs' wall times include process start and DDS discovery (a few seconds).
+prints steps per second, the real-time factor and each wall time's ratio to direct mode's; then SUMO's own step
+and subscription read in the same scenario (a direct run timed as ``bench_direct.py`` times it, in this invocation
+too), and each mode's step in those units, with what the separate processes' transport adds a step over the
+composed graph. The graphs' wall times include process start and DDS discovery (a few seconds).
 
 Run: ``source scripts/env.sh && python benchmarks/bench_graph.py --duration 300``.
 """
@@ -15,6 +17,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
+from bench_direct import measure
 from rampgame_run.runner import RunConfig, run_direct_mode, run_ros_mode
 
 MODES = {"direct": ("direct", "processes"), "composed": ("ros", "composed"), "processes": ("ros", "processes")}
@@ -42,6 +45,14 @@ def main() -> None:
     for name, (sim, wall, steps) in results.items():
         print(f"{name:>9} {sim:>8.1f} {wall:>8.1f} {steps / wall:>9.0f} {sim / wall:>12.1f} "
               f"{wall / direct_wall:>14.2f}")
+    timed_steps, _, parts = measure(args.demand, args.penetration, args.duration)
+    sumo = (parts["SUMO step"] + parts["SUMO read"]) / timed_steps
+    print(f"SUMO's step + read: {1e6 * sumo:.1f} us a step (a timed direct run of the same scenario)")
+    step = {name: wall / steps for name, (_, wall, steps) in results.items()}
+    for name, seconds in step.items():
+        print(f"{name:>9} step {1e6 * seconds:8.1f} us = {seconds / sumo:5.2f}x SUMO's step + read")
+    print(f"the separate processes' transport: {1e6 * (step['processes'] - step['composed']):.1f} us a step "
+          "over the composed graph")
 
 
 if __name__ == "__main__":
