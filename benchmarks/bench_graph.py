@@ -45,12 +45,13 @@ def main() -> None:
     for name, (sim, wall, steps) in results.items():
         print(f"{name:>9} {sim:>8.1f} {wall:>8.1f} {steps / wall:>9.0f} {sim / wall:>12.1f} "
               f"{wall / direct_wall:>14.2f}")
-    timed_steps, _, parts = measure(args.demand, args.penetration, args.duration)
+    timed_steps, loop, parts = measure(args.demand, args.penetration, args.duration)
     sumo = (parts["SUMO step"] + parts["SUMO read"]) / timed_steps
-    print(f"SUMO's step + read: {1e6 * sumo:.1f} us a step (a timed direct run of the same scenario)")
+    print(f"SUMO's step + read: {1e6 * sumo:.1f} us a step; the timed direct run's loop alone (no start-up): "
+          f"{1e6 * loop / timed_steps:.1f} us = {loop / timed_steps / sumo:.2f}x")
     step = {name: wall / steps for name, (_, wall, steps) in results.items()}
-    for name, seconds in step.items():
-        print(f"{name:>9} step {1e6 * seconds:8.1f} us = {seconds / sumo:5.2f}x SUMO's step + read")
+    for name, seconds in step.items():  # the whole run's wall time a step: start-up and discovery included
+        print(f"{name:>9} run's wall a step {1e6 * seconds:8.1f} us = {seconds / sumo:5.2f}x SUMO's step + read")
     print(f"the separate processes' transport: {1e6 * (step['processes'] - step['composed']):.1f} us a step "
           "over the composed graph")
 
