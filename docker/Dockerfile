@@ -20,10 +20,13 @@ RUN python3 /tmp/rampgame/image_requirements.py /tmp/rampgame/requirements.lock 
 
 WORKDIR /rampgame
 COPY . /rampgame
+# the per-step kernels compiled into numba's cache in the image: no run's start-up pays it
 RUN rm -rf ros_ws/build ros_ws/install ros_ws/log .venv \
     && . /opt/ros/jazzy/setup.sh \
     && cd ros_ws \
-    && COLCON_DEFAULTS_FILE=/rampgame/ros_ws/colcon_defaults.yaml colcon build
+    && COLCON_DEFAULTS_FILE=/rampgame/ros_ws/colcon_defaults.yaml colcon build \
+    && . install/setup.sh \
+    && python3 -m rampgame_run.compiled
 
 COPY docker/entrypoint.sh /entrypoint.sh
 ENTRYPOINT ["/entrypoint.sh"]

@@ -2,7 +2,8 @@
 # Bootstrap the rampgame environment, idempotently:
 #   1. .venv with Python 3.11 (the ROS 2 Jazzy wheels are built for CPython 3.11 only);
 #   2. the exact versions of requirements.lock, installed again only when that file changes;
-#   3. ros_ws built with colcon, rebuilt only when src/ or the workspace's build settings change.
+#   3. ros_ws built with colcon, rebuilt only when src/ or the workspace's build settings change;
+#   4. the per-step kernels compiled into numba's disk cache after each build (no run's start-up pays it).
 # A second run with nothing changed returns in seconds. Source scripts/env.sh afterwards
 # (run.sh and test.sh do) to use the workspace.
 set -euo pipefail
@@ -70,4 +71,18 @@ if [ "$(cat "$build_stamp" 2>/dev/null)" != "$build_digest" ]; then
   echo "$build_digest" > "$build_stamp"
 else
   log "ros_ws up to date"
+fi
+
+# -- 4. the compiled per-step kernels -----------------------------------------------------
+kernel_stamp="$ws/install/.rampgame-kernels.sha256"
+if [ "$(cat "$kernel_stamp" 2>/dev/null)" != "$build_digest" ]; then
+  log "compiling the per-step kernels (numba, once per build)"
+  (
+    # shellcheck source=scripts/env.sh
+    source "$repo/scripts/env.sh"
+    python -m rampgame_run.compiled >&2
+  ) || die "compiling the per-step kernels failed"
+  echo "$build_digest" > "$kernel_stamp"
+else
+  log "per-step kernels up to date"
 fi

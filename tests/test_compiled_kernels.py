@@ -57,3 +57,11 @@ def test_every_kernel_call_of_a_congested_run_equals_its_interpreted_source(pene
     assert differing == []
     for _, name in KERNELS:  # every kernel ran on most of the run's steps
         assert calls.count(name) > 1500, name
+
+
+def test_the_bootstraps_kernel_step_loads_every_kernel():
+    from rampgame_run.compiled import load_every_kernel
+
+    assert load_every_kernel() >= 0.0
+    for module, name in KERNELS:  # each has a compiled signature: a run finds it in the disk cache
+        assert getattr(module, name).signatures, name

@@ -58,6 +58,7 @@ def test_bootstrap_is_idempotent():
     assert result.returncode == 0, result.stderr
     assert "requirements up to date" in result.stderr
     assert "ros_ws up to date" in result.stderr
+    assert "per-step kernels up to date" in result.stderr
     assert _tree_state(install) == before
 
 
