@@ -22,7 +22,7 @@ from types import ModuleType
 from typing import Any
 
 from rampgame_run.direct import DirectAgents
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 from sumo_bridge.metrics import MetricsCollector
 from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.scenario_run import ScenarioRun

@@ -18,7 +18,9 @@ import tempfile
 from pathlib import Path
 
 from bench_direct import measure
-from rampgame_run.runner import RunConfig, run_direct_mode, run_ros_mode
+from rampgame_run.direct import run_direct_mode
+from rampgame_run.ros_mode import run_ros_mode
+from rampgame_run.run_config import RunConfig
 
 MODES = {"direct": ("direct", "processes"), "composed": ("ros", "composed"), "processes": ("ros", "processes")}
 

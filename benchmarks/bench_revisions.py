@@ -33,7 +33,11 @@ NOT_COMPARED = ("wall_time_s", "software", "code")  # metrics that differ betwee
 
 def run_one(demand: float, penetration: float, duration: float) -> None:
     """One direct run in this process; prints its CPU time, real-time factor and metrics as one JSON line."""
-    from rampgame_run.runner import RunConfig, run_direct_mode
+    try:
+        from rampgame_run.direct import run_direct_mode
+        from rampgame_run.run_config import RunConfig
+    except ImportError:  # a revision before runner.py was split by job
+        from rampgame_run.runner import RunConfig, run_direct_mode
     with tempfile.TemporaryDirectory() as work:
         config = RunConfig.cell(demand, penetration, 1, Path(work) / "run", duration, mode="direct")
         start = time.process_time()

@@ -19,7 +19,7 @@ from pathlib import Path
 import numpy as np
 
 from rampgame_run.direct import DirectAgents, run_direct
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 from rampgame_fuel import FuelModel
 from rampgame_wire.records import StepData
 from sumo_bridge.scenario_run import ScenarioRun

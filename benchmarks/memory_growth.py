@@ -25,7 +25,7 @@ from pathlib import Path
 
 from bench_soak import anonymous_mb  # this folder, the script's own
 from rampgame_run.direct import DirectAgents
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 from sumo_bridge.metrics import MetricsCollector
 from sumo_bridge.scenario import ScenarioConfig
 from sumo_bridge.scenario_run import ScenarioRun

@@ -17,7 +17,9 @@ from pathlib import Path
 
 import pytest
 
-from rampgame_run.runner import RunConfig, ros_parameter_file, run_direct_mode
+from rampgame_run.direct import run_direct_mode
+from rampgame_run.ros_mode import ros_parameter_file
+from rampgame_run.run_config import RunConfig
 from ros_helpers import installed_executable as executable
 
 SUBNET = "10.231.{}.{}"  # a private /24 of the test's own making, inside the namespaces only

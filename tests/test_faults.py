@@ -22,7 +22,8 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from rampgame_experiments.analysis import metrics_from_bag
-from rampgame_run.runner import RunConfig, ros_parameter_file
+from rampgame_run.ros_mode import ros_parameter_file
+from rampgame_run.run_config import RunConfig
 from rampgame_cav.fleet_node import CavFleetNode
 from ros_helpers import installed_executable as executable, spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode

@@ -8,7 +8,8 @@ import numpy as np
 import pytest
 
 from rampgame_experiments.report import mean_ci
-from rampgame_run.runner import RunConfig, run_direct_mode
+from rampgame_run.direct import run_direct_mode
+from rampgame_run.run_config import RunConfig
 from rampgame_fuel import FuelModel
 from sumo_bridge.scenario_run import ScenarioRun
 from sumo_bridge.metrics import TRAJECTORIES_FILE, MetricsCollector, tripinfo_summary

@@ -28,7 +28,7 @@ def test_a_factor_maps_a_point_to_its_parameter_value():
 
 def test_the_shipped_factors_are_valid_parameters_over_their_whole_ranges(tmp_path):
     from rampgame_experiments.overrides import apply
-    from rampgame_run.runner import RunConfig
+    from rampgame_run.run_config import RunConfig
 
     factors = load_factors(default_factors_file())
     assert len(factors) >= 12 and all(f.why for f in factors)

@@ -10,7 +10,7 @@ import time
 
 from conftest import REPO
 
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 from rampgame_experiments.sweep import SweepSpec
 
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 import pytest
 
 from rampgame_run.direct import DirectAgents, run_direct
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 from rampgame_cav.strategy import StrategyConfig
 from rampgame_fuel import FuelModel
 from sumo_bridge.scenario_run import ScenarioRun

@@ -14,7 +14,7 @@ import sys
 from rampgame_experiments import commands as experiments
 from rampgame_learning import commands as learning
 from rampgame_run import commands as run
-from rampgame_run.runner import guarded
+from rampgame_run.commands import guarded
 
 SUBCOMMANDS = {  # name -> what adds it (its options and handler), in the order of the help
     "run": run.add_run,

@@ -24,7 +24,7 @@ from rampgame_cav.strategy import StrategyConfig
 from rampgame_wire.config import flatten, unflatten
 from sumo_bridge.scenario import ScenarioConfig
 
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 
 Variant = Mapping[str, Any]
 PER_CELL = {"demand.flow_veh_per_h": "--demands", "demand.penetration": "--penetrations", "demand.seed": "--seeds",

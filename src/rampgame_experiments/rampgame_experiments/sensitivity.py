@@ -27,7 +27,7 @@ import numpy as np
 import yaml
 
 from rampgame_experiments.overrides import apply
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 from rampgame_experiments.sweep import SweepSpec, run_sweep
 
 CAV_SIDE = ("strategy.", "radar.", "v2v.")  # inputs a run without CAVs does not depend on

@@ -30,7 +30,7 @@ import yaml
 from rampgame_run.fresh_process import start_run
 from rampgame_experiments.overrides import Variant, apply
 from rampgame_run.results import VARIANTS_FILE, row_of, write_csv
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 from rampgame_cav.strategy.registry import strategy_folder
 
 

@@ -7,7 +7,7 @@ from pathlib import Path
 import pytest
 
 from rampgame_experiments.overrides import apply, canonical_key, describe, grid_of, load_variants, parse_set
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 
 
 def test_values_are_yaml_scalars_or_a_yaml_list():

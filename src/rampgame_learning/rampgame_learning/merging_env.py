@@ -28,7 +28,7 @@ from pettingzoo import ParallelEnv
 
 from rampgame_run.direct import DirectChannel
 from rampgame_learning.reward import RewardConfig, step_rewards
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 from rampgame_cav.runtime import AgentStep
 from rampgame_cav.strategy import Decision, Observation, StrategyConfig
 from rampgame_cav.strategy.rows import detections_of, ego_of

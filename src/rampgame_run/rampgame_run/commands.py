@@ -1,14 +1,23 @@
 """The subcommands of one run: ``rampgame run``, ``launch``, ``drive`` and ``smoke`` (each an ``add_*`` for the
-``rampgame`` command's table, rampgame_bringup.cli, and its handler)."""
+``rampgame`` command's table, rampgame_bringup.cli, and its handler), and the exit codes of every subcommand
+(:func:`guarded`, :func:`execute_run`)."""
 
 from __future__ import annotations
 
 import argparse
+import signal
+import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import TypeVar
 
+from rampgame_run.direct import run_direct_mode
 from rampgame_run.options import add_run_arguments, config_from
-from rampgame_run.runner import RunConfig, execute_run
+from rampgame_run.ros_mode import run_ros_mode
+from rampgame_run.run_config import RunConfig
 from sumo_bridge.scenario import ScenarioConfig
+
+T = TypeVar("T")
 
 
 def _run(args: argparse.Namespace) -> int:
@@ -98,3 +107,49 @@ def add_smoke(sub) -> None:
     smoke.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
     smoke.add_argument("--out", default="results/smoke", help="output folder (default results/smoke)")
     smoke.set_defaults(handler=_smoke)
+
+
+def execute_run(config: RunConfig) -> int:
+    """Run a validated configuration and say how it went: exit code 0, or 1 with ``out/FAILED`` naming why."""
+    try:
+        metrics = run_ros_mode(config) if config.mode == "ros" else run_direct_mode(config)
+    except (RuntimeError, ValueError, OSError) as error:
+        return _run_failed(config.out, error)
+    (config.out / "FAILED").unlink(missing_ok=True)  # left by an earlier attempt
+    print(f"ramp {metrics['ramp']['avg_speed_mps']:.2f} m/s, mainline {metrics['mainline']['avg_speed_mps']:.2f} m/s, "
+          f"collisions {metrics['collisions']}, sim {metrics['sim_time_s']:.0f} s in {metrics['wall_time_s']:.0f} s "
+          f"-> {config.out / 'metrics.json'}", flush=True)
+    return 0
+
+
+def _run_failed(out: Path, error: Exception) -> int:
+    """A run that failed after its inputs were accepted: one line naming the cause and where its logs are,
+    ``out/FAILED`` holding the cause (so nobody mistakes the partial output for a result); exit code 1."""
+    cause = " ".join(str(error).split()) or type(error).__name__
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "FAILED").write_text(cause + "\n")
+    except OSError:
+        pass  # the cause may be the folder itself; the message below still names it
+    print(f"rampgame: the run failed: {cause} (partial output and logs in {out}, marked by {out / 'FAILED'})",
+          file=sys.stderr)
+    return 1
+
+
+def _interrupt(signum, frame) -> None:
+    raise KeyboardInterrupt(f"signal {signum}")
+
+
+def guarded(command: Callable[[T], int], argument: T) -> int:
+    """``command(argument)``'s exit code; bad input is 2 with its message, an interruption 130."""
+    # a closed terminal or a kill ends a ROS run like Ctrl-C does: the graph is stopped, not left behind
+    for signum in (signal.SIGTERM, signal.SIGHUP):
+        signal.signal(signum, _interrupt)
+    try:
+        return command(argument)
+    except ValueError as error:
+        print(f"rampgame: {error}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("rampgame: interrupted", file=sys.stderr)
+        return 130

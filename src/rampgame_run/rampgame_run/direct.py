@@ -8,6 +8,8 @@ the transport differs.
 
 from __future__ import annotations
 
+import sys
+import time
 from collections.abc import Callable
 from typing import TYPE_CHECKING
 
@@ -19,10 +21,18 @@ from rampgame_cav.strategy import Geometry, StrategyConfig
 from rampgame_cav.strategy.rows import CavRows, Inbox, RadarRows
 from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_wire.conversions import radar_targets
+from rampgame_fuel import FuelModel
+from rampgame_run.metrics_document import assemble_metrics
+from rampgame_run.results import write_json
+from rampgame_run.run_config import RunConfig
 from rampgame_wire.records import Command, StepData
+from sumo_bridge.metrics import TRAJECTORIES_FILE, MetricsCollector
+from sumo_bridge.progress import PROGRESS_EVERY_S
 
 if TYPE_CHECKING:
     from sumo_bridge.scenario_run import ScenarioRun
+
+PROGRESS_CHECK_STEPS = 50  # direct mode looks at the clock every this many steps
 
 
 class DirectChannel:
@@ -88,3 +98,34 @@ def run_direct(core: ScenarioRun, agents: DirectAgents, observe: Callable[[StepD
         core.advance(commands, declared)
     if observe is not None:
         observe(core.current)
+
+
+def run_direct_mode(config: RunConfig) -> dict:
+    """The scenario run (SUMO, radar, V2V) and the agents in this process."""
+    scenario = config.scenario
+    config.out.mkdir(parents=True, exist_ok=True)
+    start = time.monotonic()
+    from sumo_bridge.scenario_run import ScenarioRun
+
+    core = ScenarioRun(scenario, config.out / "sumo")
+    collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
+    last = [time.monotonic()]
+
+    def observe(data: StepData) -> None:
+        collector.observe_data(data)
+        if data.step % PROGRESS_CHECK_STEPS == 0 and time.monotonic() - last[0] >= PROGRESS_EVERY_S:
+            last[0] = time.monotonic()
+            print(f"[rampgame] {core.progress().line(last[0] - start)}", file=sys.stderr, flush=True)
+
+    try:
+        run_direct(core, DirectAgents(core, config.strategy_name, config.strategy), observe)
+    finally:
+        core.close()
+    summary = {"steps": core.current.step, "sim_time_s": core.current.time, "truncated": core.truncated,
+               **vars(core.counters)}
+    collected = collector.result(FuelModel.load())
+    collector.write_trajectories(config.out / TRAJECTORIES_FILE)
+    metrics = assemble_metrics(config, collected, summary, core.tripinfo_file,
+                               lambda v: 1 if core.is_ramp_vehicle(v) else 0, time.monotonic() - start)
+    write_json(config.out / "metrics.json", metrics)
+    return metrics

@@ -15,7 +15,8 @@ import subprocess
 import time
 
 from rampgame_run.graph import RunningGraph, executable
-from rampgame_run.runner import RunConfig, reserved_domain, ros_metrics, run_graph
+from rampgame_run.ros_mode import reserved_domain, ros_metrics, run_graph
+from rampgame_run.run_config import RunConfig
 from rampgame_wire.enums import Origin
 from sumo_bridge.demand import departures
 from sumo_bridge.scenario import ScenarioConfig

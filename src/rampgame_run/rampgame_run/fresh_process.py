@@ -1,4 +1,4 @@
-"""One run in a fresh Python process, handed its :class:`~rampgame_run.runner.RunConfig` value.
+"""One run in a fresh Python process, handed its :class:`~rampgame_run.run_config.RunConfig` value.
 
 The sweep starts each run this way (locally and on Dask workers): libsumo holds one simulation
 per process, and a Dask worker's process may not fork children of its own through
@@ -15,12 +15,12 @@ import subprocess
 import sys
 from typing import IO
 
-from rampgame_run.runner import RunConfig
+from rampgame_run.run_config import RunConfig
 
 
 def start_run(config: RunConfig, log: IO) -> subprocess.Popen:
     """Start ``config`` in a child process whose output goes to ``log``."""
-    # no ROS_DOMAIN_ID: each run reserves a free domain of its own (runner.reserved_domain)
+    # no ROS_DOMAIN_ID: each run reserves a free domain of its own (ros_mode.reserved_domain)
     env = {k: v for k, v in os.environ.items() if k != "ROS_DOMAIN_ID"}
     process = subprocess.Popen([sys.executable, "-m", "rampgame_run.fresh_process"], stdin=subprocess.PIPE,
                                stdout=log, stderr=subprocess.STDOUT, env=env)
@@ -31,7 +31,7 @@ def start_run(config: RunConfig, log: IO) -> subprocess.Popen:
 
 def main() -> int:
     """The child: read the configuration from standard input and run it."""
-    from rampgame_run.runner import execute_run, guarded
+    from rampgame_run.commands import execute_run, guarded
 
     config = pickle.load(sys.stdin.buffer)
     return guarded(execute_run, config)

@@ -1,6 +1,6 @@
 """The ROS graph of a run, specified once and started three ways.
 
-:func:`graph_of` turns a :class:`~rampgame_run.runner.RunConfig` into a :class:`GraphSpec`: the nodes (the
+:func:`graph_of` turns a :class:`~rampgame_run.run_config.RunConfig` into a :class:`GraphSpec`: the nodes (the
 recorder with a bag, N fleets, the markers and the dashboard when asked for, the bridge last), each with its
 package, executable, name and the parameters it takes over the one parameter file every node reads. That
 specification is then started as one process per node (:func:`start_processes`, as ``ros2 run`` starts

@@ -8,7 +8,7 @@ from pathlib import Path
 
 from rampgame_cav.strategy import StrategyConfig
 from rampgame_cav.strategy.registry import resolve_preset
-from rampgame_run.runner import GRAPHS, MODES, RunConfig
+from rampgame_run.run_config import GRAPHS, MODES, RunConfig
 from sumo_bridge.scenario import ScenarioConfig
 
 

@@ -8,7 +8,8 @@ from pathlib import Path
 import pytest
 
 from rampgame_run.graph import GraphSpec, NodeSpec, fleet_names, graph_of, launch_description
-from rampgame_run.runner import RunConfig, ros_parameter_file
+from rampgame_run.ros_mode import ros_parameter_file
+from rampgame_run.run_config import RunConfig
 
 
 def _config(tmp_path: Path, **options) -> RunConfig:
