@@ -23,6 +23,7 @@ from rampgame_cav.strategy.interface import StrategyFactory
 from rampgame_wire.conversions import radar_targets
 from rampgame_fuel import FuelModel
 from rampgame_run.metrics_document import assemble_metrics
+from rampgame_run.provenance import code_revision
 from rampgame_run.results import write_json
 from rampgame_run.run_config import RunConfig
 from rampgame_wire.records import Command, StepData
@@ -105,6 +106,7 @@ def run_direct_mode(config: RunConfig) -> dict:
     scenario = config.scenario
     config.out.mkdir(parents=True, exist_ok=True)
     start = time.monotonic()
+    code_revision()  # the code as the run starts (cached): what metrics.json records, whatever changes later
     from sumo_bridge.scenario_run import ScenarioRun
 
     core = ScenarioRun(scenario, config.out / "sumo")

@@ -19,6 +19,7 @@ import yaml
 
 from rampgame_run.graph import PARAMS_FILE, SPEC_FILE, RunningGraph, fleet_names, graph_of, observer_names, start
 from rampgame_run.metrics_document import assemble_metrics
+from rampgame_run.provenance import code_revision
 from rampgame_run.results import write_json
 from rampgame_run.run_config import RunConfig
 from rampgame_wire.config import flatten
@@ -73,6 +74,7 @@ def run_ros_mode(config: RunConfig) -> dict:
     """The graph (:mod:`rampgame_run.graph`: one process per node, or composed), then metrics from its outputs."""
     start = time.monotonic()
     config.out.mkdir(parents=True, exist_ok=True)
+    code_revision()  # the code as the run starts (cached): what metrics.json records, whatever changes later
     with reserved_domain(config) as domain, open(config.out / "graph.log", "w") as log:
         config = dataclasses.replace(config, domain_id=domain)
         shown: list[float] = []  # the simulated times already reported
