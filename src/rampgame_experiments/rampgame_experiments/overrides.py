@@ -62,15 +62,22 @@ def grid_of(sets: Sequence[tuple[str, list[Any]]]) -> list[dict[str, Any]]:
     return [dict(zip(keys, combination)) for combination in itertools.product(*(values for _, values in sets))]
 
 
-def load_variants(path: Path) -> list[dict[str, Any]]:
-    """The variants of a YAML file ``variants: [{KEY: VALUE, ...}, ...]``."""
+def read_keyed_file(path: Path, key: str) -> Any:
+    """What the YAML file ``path`` holds under its top-level ``key`` (None when it holds no mapping with it), for
+    the experiments' list files (``variants:``, ``factors:``); ``ValueError`` naming the file when it cannot be
+    read or parsed."""
     try:
         data = yaml.safe_load(Path(path).read_text())
     except OSError as error:
-        raise ValueError(f"cannot read variants file {path}: {error.strerror}") from error
+        raise ValueError(f"cannot read {key} file {path}: {error.strerror}") from error
     except yaml.YAMLError as error:
-        raise ValueError(f"malformed variants file {path}: {error}") from error
-    variants = data.get("variants") if isinstance(data, dict) else None
+        raise ValueError(f"malformed {key} file {path}: {error}") from error
+    return data.get(key) if isinstance(data, dict) else None
+
+
+def load_variants(path: Path) -> list[dict[str, Any]]:
+    """The variants of a YAML file ``variants: [{KEY: VALUE, ...}, ...]``."""
+    variants = read_keyed_file(path, "variants")
     if not isinstance(variants, list) or not variants or not all(isinstance(v, dict) for v in variants):
         raise ValueError(f"variants file {path} must hold 'variants:', a non-empty list of KEY: VALUE mappings")
     return [{canonical_key(str(k)): v for k, v in variant.items()} for variant in variants]

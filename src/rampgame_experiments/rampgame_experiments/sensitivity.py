@@ -24,9 +24,8 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
-import yaml
 
-from rampgame_experiments.overrides import apply
+from rampgame_experiments.overrides import apply, read_keyed_file
 from rampgame_run.run_config import RunConfig
 from rampgame_experiments.sweep import SweepSpec, run_sweep
 
@@ -73,13 +72,7 @@ class Factor:
 
 def load_factors(path: Path) -> list[Factor]:
     """The factors of a YAML file ``factors: [{key, low, high, why, width?, integer?}, ...]``."""
-    try:
-        data = yaml.safe_load(Path(path).read_text())
-    except OSError as error:
-        raise ValueError(f"cannot read factors file {path}: {error.strerror}") from error
-    except yaml.YAMLError as error:
-        raise ValueError(f"malformed factors file {path}: {error}") from error
-    entries = data.get("factors") if isinstance(data, dict) else None
+    entries = read_keyed_file(path, "factors")
     if not isinstance(entries, list) or len(entries) < 2:
         raise ValueError(f"factors file {path} must hold 'factors:', a list of two or more factors")
     known = {f.name for f in dataclasses.fields(Factor)}
