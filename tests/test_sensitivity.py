@@ -142,4 +142,4 @@ def test_a_clone_of_a_committed_study_resumes_without_running_a_finished_point(t
     assert not list(clone.rglob("run.log"))  # no run started
     assert (clone / "design.csv").read_text() == (study / "design.csv").read_text()
     page = (clone / "sensitivity.md").read_text()
-    assert "The placebo's mu* (the floor)" in page and "| above the floor |" in page
+    assert "The placebo's mu* + CI (the floor)" in page and "| above the floor |" in page

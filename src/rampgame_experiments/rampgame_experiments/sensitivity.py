@@ -25,6 +25,7 @@ from typing import Any
 
 import numpy as np
 
+from rampgame_experiments.fidelity import t_975
 from rampgame_experiments.overrides import apply, read_keyed_file
 from rampgame_run.run_config import RunConfig
 from rampgame_experiments.sweep import SweepSpec, run_sweep
@@ -184,15 +185,27 @@ def _responses(without: list[dict], with_cavs: list[dict], baseline: int, varian
 
 def analyse(factors: Sequence[Factor], points: np.ndarray, responses: np.ndarray, levels: int,
             seed: int) -> dict[str, list[dict[str, float]]]:
-    """Per response, per factor: mu*, its 95 % CI half width, mu and sigma (SALib's Morris analysis)."""
+    """Per response, per factor: mu*, its 95 % CI half width, mu and sigma (SALib's Morris analysis).
+
+    The CI is Student's t over the trajectories' absolute elementary effects (``r - 1`` degrees of freedom: 3 for
+    four trajectories), what so few draws support; SALib's bootstrap of the same effects (``mu_star_ci_bootstrap``,
+    kept beside it) resamples four values and understates the spread."""
     from SALib.analyze import morris
 
+    trajectory_size = len(factors) + 1
     out = {}
     for j, name in enumerate(RESPONSES):
         result = morris.analyze(_problem(factors), points, responses[:, j], num_resamples=1000, conf_level=0.95,
                                 num_levels=levels, seed=seed)
-        out[name] = [{"factor": f.key, "mu_star": float(result["mu_star"][i]),
-                      "mu_star_ci": float(result["mu_star_conf"][i]), "mu": float(result["mu"][i]),
+        # SALib 1.6's own elementary effects (factors x trajectories), those its mu* averages
+        effects = np.abs(morris._compute_elementary_effects(points, responses[:, j], trajectory_size,
+                                                            morris._compute_delta(levels)))
+        trajectories = effects.shape[1]
+        half_width = t_975(trajectories - 1) * effects.std(axis=1, ddof=1) / math.sqrt(trajectories)
+        if not np.allclose(effects.mean(axis=1), result["mu_star"], rtol=1e-9, atol=1e-12):
+            raise RuntimeError("the elementary effects do not give SALib's mu*: SALib's layout changed")
+        out[name] = [{"factor": f.key, "mu_star": float(result["mu_star"][i]), "mu_star_ci": float(half_width[i]),
+                      "mu_star_ci_bootstrap": float(result["mu_star_conf"][i]), "mu": float(result["mu"][i]),
                       "sigma": float(result["sigma"][i])} for i, f in enumerate(factors)]
     return out
 
@@ -213,7 +226,9 @@ def write_study(spec: StudySpec, points: np.ndarray, responses: np.ndarray) -> P
              f"{spec.levels} levels), seeds {spec.seed}..{spec.seed + spec.trajectories - 1}, "
              f"{spec.demand:g} veh/h, {spec.base.scenario.demand.duration:g} s of demand, strategy "
              f"{spec.base.strategy_name}. mu*: the mean absolute change of the response over the factor's whole "
-             "range (95 % bootstrap CI), mu: its signed mean, sigma: its spread (interactions, nonlinearity).", "",
+             f"range (95 % CI: Student's t, {spec.trajectories - 1} degrees of freedom, over the trajectories' "
+             "absolute effects; SALib's bootstrap CI beside it), mu: its signed mean, sigma: its spread "
+             "(interactions, nonlinearity). The floor: the top of the placebo's interval.", "",
              "| factor | range | why |", "|---|---|---|"]
     lines += [f"| `{f.key}` | {f.low:g} – {f.high:g}{' (range centre)' if f.width is not None else ''} | {f.why} |"
               for f in spec.factors]
@@ -222,12 +237,13 @@ def write_study(spec: StudySpec, points: np.ndarray, responses: np.ndarray) -> P
         floor = placebo_floor(spec.factors, effects[name])
         lines += ["", f"## {label}", "", f"Over the design: mean {np.mean(values):.2f}, "
                   f"min {np.min(values):.2f}, max {np.max(values):.2f}."
-                  + (f" The placebo's mu* (the floor): {floor:.2f}." if floor is not None else ""), "",
-                  "| factor | mu* ± 95 % CI | mu | sigma | above the floor |", "|---|---|---|---|---|"]
+                  + (f" The placebo's mu* + CI (the floor): {floor:.2f}." if floor is not None else ""), "",
+                  "| factor | mu* ± 95 % CI (t) | bootstrap CI | mu | sigma | above the floor |",
+                  "|---|---|---|---|---|---|"]
         for e in sorted(effects[name], key=lambda e: -e["mu_star"]):
             above = "—" if floor is None else ("yes" if e["mu_star"] - e["mu_star_ci"] > floor else "no")
-            lines.append(f"| `{e['factor']}` | {e['mu_star']:.2f} ± {e['mu_star_ci']:.2f} | {e['mu']:+.2f} | "
-                         f"{e['sigma']:.2f} | {above} |")
+            lines.append(f"| `{e['factor']}` | {e['mu_star']:.2f} ± {e['mu_star_ci']:.2f} | "
+                         f"± {e['mu_star_ci_bootstrap']:.2f} | {e['mu']:+.2f} | {e['sigma']:.2f} | {above} |")
     lines += ["", "![tornado](tornado.png)", ""]
     page = spec.out / "sensitivity.md"
     page.write_text("\n".join(lines))
@@ -235,15 +251,15 @@ def write_study(spec: StudySpec, points: np.ndarray, responses: np.ndarray) -> P
 
 
 def placebo_floor(factors: Sequence[Factor], effects: list[dict[str, float]]) -> float | None:
-    """The placebo's mu* for one response (None without a placebo): an effect whose CI stays above it is one the
-    traffic's own chaos does not explain."""
+    """The top of the placebo's own interval (its mu* plus its CI) for one response (None without a placebo): an
+    effect whose CI stays above it is one the traffic's own chaos does not explain."""
     placebo = next((f.key for f in factors if f.placebo), None)
-    return next((e["mu_star"] for e in effects if e["factor"] == placebo), None)
+    return next((e["mu_star"] + e["mu_star_ci"] for e in effects if e["factor"] == placebo), None)
 
 
 def _tornado(effects: dict[str, list[dict[str, float]]], path: Path, floors: dict[str, float | None]) -> None:
     """One panel per response: each factor's mu* with its CI, sorted, signed by mu (red: raises, blue: lowers),
-    and the placebo's mu* as a dashed line (the floor)."""
+    and the top of the placebo's interval as a dashed line (the floor)."""
     import matplotlib
 
     matplotlib.use("Agg")
