@@ -6,6 +6,7 @@ import math
 import re
 import shutil
 import xml.etree.ElementTree as ET
+from pathlib import Path
 
 import pytest
 
@@ -116,8 +117,8 @@ def test_missing_net_file_and_unknown_edges_are_clear_errors(tmp_path):
 
 
 def test_shipped_parameter_file_holds_the_defaults():
-    from conftest import REPO
-    assert ScenarioConfig.from_yaml(REPO / "src" / "sumo_bridge" / "config" / "scenario.yaml") == ScenarioConfig()
+    shipped = Path(__file__).resolve().parents[1] / "config" / "scenario.yaml"
+    assert ScenarioConfig.from_yaml(shipped) == ScenarioConfig()
 
 
 def test_an_adaptive_departure_speed_lets_the_ramp_queue_enter_slower_and_sooner(tmp_path):
