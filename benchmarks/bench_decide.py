@@ -17,6 +17,7 @@ import tempfile
 import time
 from pathlib import Path
 
+from bench_args import add_cell_arguments
 from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_cav.runtime import AgentHost
 from rampgame_cav.strategy import StrategyConfig
@@ -55,9 +56,7 @@ def replay(host: AgentHost, steps: list[tuple]) -> float:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
-    parser.add_argument("--penetration", type=float, default=1.0, help="CAV share, 0..1 (default 1)")
-    parser.add_argument("--duration", type=float, default=120.0, help="demand window, s (default 120)")
+    add_cell_arguments(parser, duration=120.0)
     parser.add_argument("--repeats", type=int, default=3, help="replays of each path (default 3)")
     args = parser.parse_args()
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=args.demand, penetration=args.penetration,

@@ -21,6 +21,7 @@ from pathlib import Path
 from types import ModuleType
 from typing import Any
 
+from bench_args import add_cell_arguments
 from rampgame_run.direct import DirectAgents
 from rampgame_run.run_config import RunConfig
 from sumo_bridge.metrics import MetricsCollector
@@ -115,9 +116,7 @@ GROWTH = ((1400.0, "two lanes"), (3400.0, "two lanes"), (5100.0, "three lanes"))
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
-    parser.add_argument("--penetration", type=float, default=1.0, help="CAV share, 0..1 (default 1)")
-    parser.add_argument("--duration", type=float, default=300.0, help="demand window, s (default 300)")
+    add_cell_arguments(parser)
     parser.add_argument("--growth", action="store_true", help="instead: SUMO's share and the rest per step at 1400, "
                         "3400 and (three lanes) 5100 veh/h, each at 30 %% and 100 %% CAVs, in this one invocation")
     args = parser.parse_args()

@@ -17,6 +17,7 @@ import argparse
 import tempfile
 from pathlib import Path
 
+from bench_args import add_cell_arguments
 from bench_direct import measure
 from rampgame_run.direct import run_direct_mode
 from rampgame_run.ros_mode import run_ros_mode
@@ -27,9 +28,7 @@ MODES = {"direct": ("direct", "processes"), "composed": ("ros", "composed"), "pr
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
-    parser.add_argument("--penetration", type=float, default=1.0, help="CAV share, 0..1 (default 1)")
-    parser.add_argument("--duration", type=float, default=300.0, help="demand window, s (default 300)")
+    add_cell_arguments(parser)
     parser.add_argument("--fleets", type=int, default=1, help="cav_fleet nodes in the graphs (default 1)")
     parser.add_argument("--bag", action="store_true", help="record a bag in the graphs (the recorder in the loop)")
     args = parser.parse_args()

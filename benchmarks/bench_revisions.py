@@ -26,6 +26,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from bench_args import add_cell_arguments
+
 REPO = Path(__file__).resolve().parents[1]
 MESSAGES = "src/rampgame_msgs"
 NOT_COMPARED = ("wall_time_s", "software", "code")  # metrics that differ between any two runs or versions
@@ -59,9 +61,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--base", help="git revision to compare the working tree with, e.g. HEAD~3 (required)")
     parser.add_argument("--pairs", type=int, default=3, help="runs of each version, taken in turn (default 3)")
-    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
-    parser.add_argument("--penetration", type=float, default=1.0, help="CAV share, 0..1 (default 1)")
-    parser.add_argument("--duration", type=float, default=300.0, help="demand window, s (default 300)")
+    add_cell_arguments(parser)
     parser.add_argument("--child", action="store_true", help=argparse.SUPPRESS)
     args = parser.parse_args()
     if args.child:

@@ -27,6 +27,7 @@ from typing import Any
 
 import numpy as np
 import rclpy
+from bench_args import add_cell_arguments
 from rampgame_msgs.msg import CavCommands, RadarDetections, StepInfo, VehicleStates
 from rclpy.experimental import EventsExecutor
 
@@ -145,9 +146,7 @@ def time_steps(wire: Wire, steps: list[tuple]) -> dict[str, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--demand", type=float, default=3400.0, help="veh/h (default 3400)")
-    parser.add_argument("--penetration", type=float, default=1.0, help="CAV share, 0..1 (default 1)")
-    parser.add_argument("--duration", type=float, default=120.0, help="demand window, s (default 120)")
+    add_cell_arguments(parser, duration=120.0)
     parser.add_argument("--repeats", type=int, default=3, help="timings of each topic, the median kept (default 3)")
     args = parser.parse_args()
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=args.demand, penetration=args.penetration,
