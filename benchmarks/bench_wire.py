@@ -31,7 +31,7 @@ from bench_args import add_cell_arguments
 from rampgame_msgs.msg import CavCommands, RadarDetections, StepInfo, VehicleStates
 from rclpy.experimental import EventsExecutor
 
-from rampgame_run.direct import DirectAgents
+from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_wire.cdr import Codec
 from rampgame_wire.conversions import codec_of, command_batch, decode, radar_detections, step_info, vehicle_states
 from rampgame_wire.protocol import STEP_QOS, TOPIC_CAV_STATES, TOPIC_COMMANDS, TOPIC_RADAR, TOPIC_STEP
@@ -58,21 +58,25 @@ def to_message(values: Mapping[str, Any], codec: Codec) -> Any:
 
 
 def capture(scenario: ScenarioConfig, work: Path) -> tuple[float, list[tuple]]:
-    """Direct mode's seconds per step, and every KEEP_EVERY-th step's (StepData, commands) with active CAVs."""
+    """Direct mode's seconds per step (:func:`~rampgame_run.direct.run_direct`), and every KEEP_EVERY-th step's
+    (StepData, commands, declared V2V) with active CAVs."""
     core = ScenarioRun(scenario, work)
     agents = DirectAgents(core)
-    kept, steps, start = [], 0, time.perf_counter()
+    kept, decide = [], agents.step
+
+    def keeping(data):
+        commands, declared = decide(data)
+        if data.active_cavs and data.step % KEEP_EVERY == 0:
+            kept.append((data, commands, declared))
+        return commands, declared
+
+    agents.step = keeping
+    start = time.perf_counter()
     try:
-        while not core.finished:
-            data = core.current
-            commands, declared = agents.step(data)
-            if data.active_cavs and data.step % KEEP_EVERY == 0:
-                kept.append((data, commands, declared))
-            core.advance(commands, declared)
-            steps += 1
+        run_direct(core, agents)
     finally:
         core.close()
-    return (time.perf_counter() - start) / steps, kept
+    return (time.perf_counter() - start) / core.current.step, kept
 
 
 # each topic's message type and serialized message, as the bridge and the fleet make it
