@@ -25,9 +25,8 @@ from rampgame_experiments.analysis import metrics_from_bag
 from rampgame_run.ros_mode import ros_parameter_file
 from rampgame_run.run_config import RunConfig
 from rampgame_cav.fleet_node import CavFleetNode
-from ros_helpers import installed_executable as executable, spin_until
+from ros_helpers import bridge_parameters, installed_executable as executable, run_until_done, spin_until
 from sumo_bridge.bridge_node import SumoBridgeNode
-from rampgame_wire.config import flatten
 from rampgame_wire.protocol import STEP_QOS, TOPIC_RUN_STATUS, TOPIC_STEP
 from sumo_bridge.scenario import ScenarioConfig
 
@@ -143,26 +142,19 @@ def test_stalled_agent_only_its_vehicle_falls_back(ros_context, tmp_path):
     scenario = ScenarioConfig().replace("demand", flow_veh_per_h=3600.0, duration=30.0, penetration=1.0,
                                         seed=2).replace("bridge", end_time=30.0, command_timeout=5.0)
     # a generous timeout: the stalled agent costs one wait in all, a loaded machine no step of the healthy fleet
-    values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
-    values.update({"output_dir": str(tmp_path / "bridge"), "startup_timeout": 10.0,
-                   "agent_host_names": ["cav_fleet", "cav_agent"]})
-    bridge = SumoBridgeNode(context=ros_context, parameter_overrides=[Parameter(k, value=v) for k, v in values.items()])
+    bridge = SumoBridgeNode(context=ros_context, parameter_overrides=bridge_parameters(
+        scenario, tmp_path / "bridge", agent_host_names=["cav_fleet", "cav_agent"]))
     stalled_id = next(d.vehicle_id for d in bridge.core.departures if d.is_cav)
-    executor = EventsExecutor(context=ros_context)
     fleet = CavFleetNode(context=ros_context,
                          parameter_overrides=[Parameter("excluded_vehicles", value=stalled_id)])
     # the stalled agent: a host for that one CAV that is discovered but never spun
     stalled = CavFleetNode(name="cav_agent", context=ros_context,
                            parameter_overrides=[Parameter("vehicle_id", value=stalled_id)])
     watcher = Watcher(ros_context)
-    for node in (bridge, fleet, watcher):
-        executor.add_node(node)
     try:
-        assert spin_until(executor, lambda: bridge.done, timeout_sec=300)
-        spin_until(executor, lambda: False, timeout_sec=0.5)  # let the last messages land
+        run_until_done(ros_context, bridge, fleet, watcher, timeout_sec=300)
     finally:
-        for node in (fleet, stalled, watcher, bridge):
-            node.destroy_node()
+        stalled.destroy_node()
     last = bridge.core.current.step  # published, never commanded: the run ended there
     steps_active = Counter(v for k, cavs in watcher.active.items() if k < last for v in cavs)
     assert steps_active[stalled_id] > 100

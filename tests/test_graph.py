@@ -10,7 +10,6 @@ from collections import Counter
 import pytest
 from rosbags.rosbag2 import Reader
 from rampgame_msgs.msg import GameDecisions
-from rclpy.experimental import EventsExecutor
 from rclpy.node import Node
 from rclpy.parameter import Parameter
 
@@ -20,18 +19,11 @@ from sumo_bridge.metrics import MetricsCollector
 from rampgame_fuel import FuelModel
 from rampgame_cav.fleet_node import CavFleetNode
 from learning_helpers import random_policy
-from ros_helpers import spin_until
+from ros_helpers import bridge_parameters, run_until_done
 from sumo_bridge.bridge_node import SumoBridgeNode
 from sumo_bridge.scenario_run import ScenarioRun
 from rampgame_wire.protocol import STEP_QOS, TOPIC_DECISIONS
 from sumo_bridge.scenario import ScenarioConfig
-
-
-def _params(scenario: ScenarioConfig, out) -> list[Parameter]:
-    from rampgame_wire.config import flatten
-    values = {f"scenario.{k}": v for k, v in flatten(scenario).items()}
-    values.update({"output_dir": str(out), "startup_timeout": 10.0})
-    return [Parameter(k, value=v) for k, v in values.items()]
 
 
 class Watcher(Node):
@@ -51,19 +43,10 @@ class Watcher(Node):
 
 
 def _in_process(ros_context, scenario: ScenarioConfig, out, strategy: str = "game_theory"):
-    executor = EventsExecutor(context=ros_context)
-    bridge = SumoBridgeNode(context=ros_context, parameter_overrides=_params(scenario, out))
+    bridge = SumoBridgeNode(context=ros_context, parameter_overrides=bridge_parameters(scenario, out))
     fleet = CavFleetNode(context=ros_context, parameter_overrides=[Parameter("strategy_name", value=strategy)])
     watcher = Watcher(ros_context)
-    for node in (bridge, fleet, watcher):
-        executor.add_node(node)
-    try:
-        assert spin_until(executor, lambda: bridge.done, timeout_sec=600)
-        spin_until(executor, lambda: False, timeout_sec=0.5)  # let the last messages land
-    finally:
-        fleet.destroy_node()
-        bridge.destroy_node()
-        watcher.destroy_node()
+    run_until_done(ros_context, bridge, fleet, watcher, timeout_sec=600)
     return bridge, watcher
 
 
