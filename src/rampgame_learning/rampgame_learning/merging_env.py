@@ -28,7 +28,7 @@ from pettingzoo import ParallelEnv
 
 from rampgame_run.direct import DirectChannel
 from rampgame_learning.reward import RewardConfig, step_rewards
-from rampgame_run.run_config import RunConfig
+from rampgame_run.run_config import RunConfig, cell_scenario
 from rampgame_cav.runtime import AgentStep
 from rampgame_cav.strategy import Decision, Observation, StrategyConfig
 from rampgame_cav.strategy.rows import detections_of, ego_of
@@ -67,10 +67,10 @@ class EnvConfig:
 
     def scenario_for(self, seed: int) -> ScenarioConfig:
         """The scenario of the episode with ``seed`` (checked as every run's)."""
-        run = RunConfig.cell(self.demand, self.penetration, seed, Path("."), self.duration,
-                             self.scenario.replace("bridge", end_time=self.end_time), strategy=self.strategy)
-        run.validate()
-        return run.scenario
+        scenario = cell_scenario(self.demand, self.penetration, seed, self.duration,
+                                 self.scenario.replace("bridge", end_time=self.end_time))
+        RunConfig(scenario, Path("."), strategy=self.strategy).validate()
+        return scenario
 
 
 class MergingEnv(ParallelEnv):
@@ -87,7 +87,7 @@ class MergingEnv(ParallelEnv):
         self._work_dir: Path | None = None
         self._seeds: np.random.Generator | None = None  # the episode seeds of reset() without a seed
         self.episode_seed: int | None = None            # the running episode's scenario seed
-        self._set_possible_agents(self.config.seed)
+        self._set_possible_agents(self.config.scenario_for(self.config.seed))
         self.agents: list[str] = []
         strategy = self.config.strategy
         self._action_space = spaces.Discrete(len(Move)) if self.config.actions == "moves" else spaces.Box(
@@ -114,9 +114,10 @@ class MergingEnv(ParallelEnv):
 
         self.close()
         seed = self._next_seed(seed)
-        self._set_possible_agents(seed)
+        scenario = self.config.scenario_for(seed)  # checked once
+        self._set_possible_agents(scenario)
         self._work_dir = Path(tempfile.mkdtemp(prefix="rampgame_env_"))
-        self._core = ScenarioRun(self.config.scenario_for(seed), self._work_dir / "sumo")
+        self._core = ScenarioRun(scenario, self._work_dir / "sumo")
         self._channel = DirectChannel(self._core)
         self._strategies: dict[str, PolicyStrategy] = {}
         self._pending: dict[str, Perception] = {}
@@ -215,8 +216,7 @@ class MergingEnv(ParallelEnv):
             self.episode_seed = int(self._seeds.integers(1, 2 ** 31 - 1))
         return self.episode_seed
 
-    def _set_possible_agents(self, seed: int) -> None:
-        scenario = self.config.scenario_for(seed)
+    def _set_possible_agents(self, scenario: ScenarioConfig) -> None:
         self.possible_agents = [d.vehicle_id for d in departures(scenario.demand, scenario.network.geometry
                                                                  .mainline_lanes) if d.is_cav]
 
