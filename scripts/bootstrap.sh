@@ -3,7 +3,9 @@
 #   1. .venv with Python 3.11 (the ROS 2 Jazzy wheels are built for CPython 3.11 only);
 #   2. the exact versions of requirements.lock, installed again only when that file changes;
 #   3. ros_ws built with colcon, rebuilt only when src/ or the workspace's build settings change;
-#   4. the per-step kernels compiled into numba's disk cache after each build (no run's start-up pays it).
+#   4. the per-step kernels compiled into numba's disk cache after each build (no run's start-up pays it);
+#   5. Debian's chromium and chromium-driver for the live view's browser tests, where apt-get is available
+#      and they are missing (elsewhere the browser tests say what to install and are skipped).
 # A second run with nothing changed returns in seconds. Source scripts/env.sh afterwards
 # (run.sh and test.sh do) to use the workspace.
 set -euo pipefail
@@ -85,4 +87,15 @@ if [ "$(cat "$kernel_stamp" 2>/dev/null)" != "$build_digest" ]; then
   echo "$build_digest" > "$kernel_stamp"
 else
   log "per-step kernels up to date"
+fi
+
+# -- 5. a browser for the live view's tests -----------------------------------------------
+if command -v chromium >/dev/null 2>&1 && command -v chromedriver >/dev/null 2>&1; then
+  log "chromium and chromedriver present"
+elif command -v apt-get >/dev/null 2>&1 && [ "$(id -u)" = 0 ]; then
+  log "installing Debian's chromium and chromium-driver (the live view's browser tests)"
+  { apt-get update -q && DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium chromium-driver; } >&2 \
+    || log "warning: apt-get could not install chromium; the browser tests will be skipped"
+else
+  log "no chromium: the browser tests will be skipped (install chromium and chromium-driver to run them)"
 fi

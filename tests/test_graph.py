@@ -7,6 +7,7 @@ import subprocess
 import xml.etree.ElementTree as ET
 from collections import Counter
 
+import numpy as np
 import pytest
 from rosbags.rosbag2 import Reader
 from rampgame_msgs.msg import GameDecisions
@@ -14,7 +15,10 @@ from rclpy.node import Node
 from rclpy.parameter import Parameter
 
 from conftest import REPO
+from rampgame_experiments.live_view import canonical, view_of_bag, view_of_run
 from rampgame_run.direct import DirectAgents, run_direct
+from sumo_bridge.frame import road_of
+from sumo_bridge.view_record import ViewRecorder
 from sumo_bridge.metrics import MetricsCollector
 from rampgame_fuel import FuelModel
 from rampgame_cav.fleet_node import CavFleetNode
@@ -50,12 +54,18 @@ def _in_process(ros_context, scenario: ScenarioConfig, out, strategy: str = "gam
     return bridge, watcher
 
 
-def _direct(scenario: ScenarioConfig, out, strategy: str = "game_theory") -> tuple[ScenarioRun, MetricsCollector]:
+def _direct(scenario: ScenarioConfig, out, strategy: str = "game_theory"
+            ) -> tuple[ScenarioRun, MetricsCollector, ViewRecorder]:
     core = ScenarioRun(scenario, out)
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
-    run_direct(core, DirectAgents(core, strategy), collector.observe_data)
+    view = ViewRecorder(scenario.bridge.step_length, road_of(core.net_file, core.frame), core.human_vehicle)
+    run_direct(core, DirectAgents(core, strategy), collector.observe_data, view)
     core.close()
-    return core, collector
+    return core, collector, view
+
+
+def _equal_views(a: dict, b: dict) -> bool:
+    return a.keys() == b.keys() and all(np.array_equal(a[k], b[k]) for k in a)
 
 
 SIXTY_SECONDS = ScenarioConfig().replace("demand", flow_veh_per_h=2400.0, duration=60.0, penetration=1.0,
@@ -86,18 +96,22 @@ def test_mixed_traffic_plays_non_cooperative_games(ros_context, tmp_path):
 def test_direct_mode_equals_the_dds_graph(ros_context, tmp_path):
     scenario = SIXTY_SECONDS.replace("demand", penetration=0.7, flow_veh_per_h=3400.0)
     bridge, watcher = _in_process(ros_context, scenario, tmp_path / "dds")
-    core, collector = _direct(scenario, tmp_path / "direct")
+    core, collector, view = _direct(scenario, tmp_path / "direct")
     moves = FuelModel.load()
     assert bridge.metrics.result(moves) == collector.result(moves)
     assert vars(bridge.core.counters) == vars(core.counters)
     assert _trips(tmp_path / "dds" / "tripinfo.xml") == _trips(tmp_path / "direct" / "tripinfo.xml")
+    # the live view's record too: the same vehicles, roles and games at the same kept steps
+    kept = view.arrays()
+    assert _equal_views(bridge.view.arrays(), kept)
+    assert {0, 1, 2, 3} >= set(kept["row_role"]) >= {0, 1, 2} and set(kept["game_type"]) == {0, 1}
 
 
 def test_a_trained_policy_gives_the_same_metrics_in_direct_mode_and_in_the_dds_graph(ros_context, tmp_path):
     policy = f"policy:{random_policy(tmp_path / 'policy.npz', seed=7)}"
     scenario = SIXTY_SECONDS.replace("demand", penetration=0.7, flow_veh_per_h=3400.0)
     bridge, _ = _in_process(ros_context, scenario, tmp_path / "dds", policy)
-    core, collector = _direct(scenario, tmp_path / "direct", policy)
+    core, collector, _ = _direct(scenario, tmp_path / "direct", policy)
     moves = FuelModel.load()
     assert bridge.metrics.result(moves) == collector.result(moves)
     assert vars(bridge.core.counters) == vars(core.counters)
@@ -143,6 +157,11 @@ def test_the_graph_with_two_fleets_and_a_bag_matches_direct_mode(graph, tmp_path
     steps = round(json.loads((tmp_path / "ros" / "metrics.json").read_text())["sim_time_s"] / 0.02) + 1
     per_step = ("/clock", "/step", "/cav_states", "/legacy_states", "/radar")
     assert {topic: counts[topic] for topic in per_step} == dict.fromkeys(per_step, steps)
+    # the live view's record: the graph's equals direct mode's, and the bag's draws the same vehicles and games
+    graph_view = view_of_run(tmp_path / "ros")
+    assert _equal_views(graph_view, view_of_run(tmp_path / "direct"))
+    assert canonical(view_of_bag(tmp_path / "bag")) == canonical(graph_view)
+    assert len(graph_view["game_frame"]) > 0
 
 
 def test_same_seed_same_bytes_other_seed_other_numbers(tmp_path):

@@ -26,7 +26,7 @@ ROSDEP_KEYS = {"numpy": "python3-numpy", "yaml": "python3-yaml", "matplotlib": "
 # imported Python distributions rosdep has no key for: import name -> the distribution requirements.lock pins
 NO_ROSDEP_KEY = {"SALib": "SALib", "distributed": "distributed", "pettingzoo": "pettingzoo", "cma": "cma",
                  "threadpoolctl": "threadpoolctl", "libsumo": "libsumo", "sumo": "eclipse-sumo", "sumolib": "sumolib",
-                 "traci": "traci"}
+                 "traci": "traci", "markdown_it": "markdown-it-py", "selenium": "selenium"}
 ROS_ONLY_IN_DOCKER = {"launch", "launch_ros"}
 # declared for what no Python import shows: the message package's generated code at run time
 RUNTIME_ONLY = {"rampgame_msgs": {"rosidl_default_runtime", "std_msgs"}}

@@ -44,7 +44,9 @@ class AgentStep:
     def command(self, step: int) -> Command:
         """The decision as the command the bridge applies at ``step``."""
         d = self.decision
-        return Command(step, self.vehicle_id, d.acceleration, d.target_lane, int(d.role), signal_lane=d.signal_lane)
+        games = tuple((g.competitor, int(g.game_type)) for g in d.games) if d.games else ()
+        return Command(step, self.vehicle_id, d.acceleration, d.target_lane, int(d.role), signal_lane=d.signal_lane,
+                       games=games)
 
 
 class AgentHost:

@@ -1,4 +1,5 @@
-"""The subcommands of the experiments: ``rampgame sweep``, ``sensitivity``, ``report``, ``analyze`` and ``safety``
+"""The subcommands of the experiments: ``rampgame sweep``, ``sensitivity``, ``report``, ``analyze``, ``view`` and
+``safety``
 (each an ``add_*`` for the ``rampgame`` command's table, rampgame_bringup.cli, and its handler)."""
 
 from __future__ import annotations
@@ -94,6 +95,15 @@ def _analyze(args: argparse.Namespace) -> int:
     return 0
 
 
+def _view(args: argparse.Namespace) -> int:
+    from rampgame_experiments.live_view import view_page_of
+
+    if not args.source.exists():
+        raise ValueError(f"{args.source} does not exist: give a run folder (rampgame run --out) or a bag")
+    print(f"view -> {view_page_of(args.source, args.out, args.network)}")
+    return 0
+
+
 def _safety(args: argparse.Namespace) -> int:
     from rampgame_experiments.safety import safety_report
 
@@ -104,8 +114,8 @@ def _safety(args: argparse.Namespace) -> int:
 
 
 def add_sweep(sub) -> None:
-    """``rampgame sweep``: the paper's grid into DIR/results.csv, report.md and plots."""
-    sweep = sub.add_parser("sweep", help="the paper's grid into DIR/results.csv, report.md and plots")
+    """``rampgame sweep``: the paper's grid into DIR/results.csv, report.md, report.html and plots."""
+    sweep = sub.add_parser("sweep", help="the paper's grid into DIR/results.csv, report.md, report.html and plots")
     sweep.add_argument("--demands", type=floats, default=(1400.0, 2400.0, 3400.0),
                        help="comma-separated demands, veh/h (default 1400,2400,3400)")
     sweep.add_argument("--penetrations", type=floats, default=(0.0, 0.3, 0.7, 1.0),
@@ -128,7 +138,8 @@ def add_sweep(sub) -> None:
     sweep.add_argument("--variants", type=Path, metavar="FILE", help="YAML 'variants: [{KEY: VALUE, ...}, ...]': the "
                        "grid once per variant (combined with --set); a sweep writes its own to DIR/variants.yaml")
     sweep.add_argument("--out", type=Path, required=True,
-                       help="output folder: runs/, results.csv, report.md, figures; finished runs are kept")
+                       help="output folder: runs/, results.csv, report.md, report.html, figures; finished runs "
+                       "are kept")
     add_run_arguments(sweep)
     sweep.set_defaults(handler=_sweep)
 
@@ -154,8 +165,8 @@ def add_sensitivity(sub) -> None:
 
 
 def add_report(sub) -> None:
-    """``rampgame report``: report.md and plots again from DIR/results.csv."""
-    report = sub.add_parser("report", help="rebuild report.md and plots from DIR/results.csv")
+    """``rampgame report``: report.md, report.html and plots again from DIR/results.csv."""
+    report = sub.add_parser("report", help="rebuild report.md, report.html and plots from DIR/results.csv")
     report.add_argument("dir", type=Path, help="a sweep's output folder (with results.csv)")
     report.set_defaults(handler=_report)
 
@@ -170,6 +181,18 @@ def add_analyze(sub) -> None:
     analyze.add_argument("--time-space", type=Path, metavar="PNG", help="write the run's time-space diagram "
                          "with the merge events marked")
     analyze.set_defaults(handler=_analyze)
+
+
+def add_view(sub) -> None:
+    """``rampgame view``: a run replayed in one self-contained HTML page."""
+    view = sub.add_parser("view", help="one HTML page replaying a run (no network needed; docs/live_view.md)")
+    view.add_argument("source", type=Path, help="a run folder (with its view.npz) or a bag recorded with rampgame "
+                      "run --bag")
+    view.add_argument("--out", type=Path, help="the page to write (default RUN_DIR/view.html, or BAG.html beside "
+                      "the bag)")
+    view.add_argument("--network", type=Path, help="a bag's SUMO network, where the one it names is not on this "
+                      "machine")
+    view.set_defaults(handler=_view)
 
 
 def add_safety(sub) -> None:

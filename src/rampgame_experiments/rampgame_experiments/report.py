@@ -1,9 +1,11 @@
-"""report.md and the plots from results.csv: Tables 4-5 beside the paper's, safety, figures, and with several
-strategies in one sweep, the strategies side by side; with several parameter variants, the variants side by side."""
+"""report.md and the plots from results.csv: Tables 4-5 beside the paper's, safety (each run linked to its view
+page), figures, and with several strategies in one sweep, the strategies side by side; with several parameter
+variants, the variants side by side. report.html beside it is the same report as one page."""
 
 from __future__ import annotations
 
 import math
+import os
 import statistics
 from collections import defaultdict
 from pathlib import Path
@@ -15,9 +17,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from rampgame_experiments.fidelity import MIN_SEEDS, fidelity_figures, fidelity_table, t_975  # noqa: E402
+from rampgame_experiments.live_view import VIEW_PAGE, view_page_of  # noqa: E402
 from rampgame_experiments.overrides import describe, load_variants  # noqa: E402
 from rampgame_experiments.paper import LEVELS, PAPER_FUEL, PAPER_SPEED, PENETRATIONS  # noqa: E402
+from rampgame_experiments.report_page import write_report_page  # noqa: E402
 from rampgame_run.results import VARIANTS_FILE, read_csv  # noqa: E402
+from sumo_bridge.view_record import VIEW_FILE  # noqa: E402
 
 
 def cell_values(rows: list[dict], column: str) -> dict[tuple[float, float], list[float]]:
@@ -100,7 +105,7 @@ def cell_runs(rows: list[dict], demand: float, penetration: float, strategy: str
 
 
 def write_report(out: Path) -> Path:
-    """report.md and the PNG figures of a sweep folder."""
+    """report.md, report.html and the PNG figures of a sweep folder (and each run's view page, where missing)."""
     all_rows = read_csv(out / "results.csv")
     variants = _variants(out)
     strategies = strategies_of(all_rows)
@@ -132,13 +137,13 @@ def write_report(out: Path) -> Path:
     lines += ["## Safety and health of the runs", "",
               "| strategy | demand | CAVs | seed | collisions (CAV) | teleports | emergency brakes | min TTC s | "
               "merged (in zone) | longest zone-end wait s (CAV) | uncommanded lane changes | fallback steps | "
-              "rejected | sim s | wall s |",
-              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
+              "rejected | sim s | wall s | view |",
+              "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in all_rows:
         label = (r["strategy"] or "-") + (f" (v{int(r['variant'])})" if len(variants) > 1 else "")
         if r["status"] != "ok":
             lines.append(f"| {label} | {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | "
-                         f"{r['status']}: see {r['run_dir']}/run.log | | | | | | | | | | |")
+                         f"{r['status']}: see {r['run_dir']}/run.log | | | | | | | | | | | |")
             continue
         lines.append(f"| {label} | {r['demand']:g} | {r['penetration']:g} | {int(r['seed'])} | "
                      f"{int(r['collisions'])} "
@@ -148,7 +153,7 @@ def write_report(out: Path) -> Path:
                      f"{r['max_zone_end_wait_s']:.1f} ({r['cav_max_zone_end_wait_s']:.1f}) | "
                      f"{int(r['uncommanded_lane_changes'])} | "
                      f"{int(r['fallback_steps'])} | {int(r['rejected_commands'])} | {r['sim_time_s']:.0f} | "
-                     f"{r['wall_time_s']:.0f} |")
+                     f"{r['wall_time_s']:.0f} | {_view_link(r, out)} |")
     lines += ["", "## Figures", "", "![speed](fig4_speed.png)", "", "![fuel](fig5_fuel.png)", "",
               "![lines](vs_penetration.png)", "", "![time-space](time_space.png)", ""]
     _bars(rows, demands, "avg_speed_mps", PAPER_SPEED, "average speed (m/s)", out / "fig4_speed.png")
@@ -168,7 +173,20 @@ def write_report(out: Path) -> Path:
         lines += _variant_table(all_rows, variants, demands)
     report = out / "report.md"
     report.write_text("\n".join(lines) + "\n")
+    write_report_page(out, report)
     return report
+
+
+def _view_link(row: dict, out: Path) -> str:
+    """A markdown link from the report to the run's view page, made (or made again) if its view.npz is newer;
+    empty for a run that kept no view record (a committed sweep keeps only metrics.json)."""
+    run_dir = Path(row["run_dir"])
+    record, page = run_dir / VIEW_FILE, run_dir / VIEW_PAGE
+    if not record.is_file():
+        return ""
+    if not page.is_file() or page.stat().st_mtime < record.stat().st_mtime:
+        view_page_of(run_dir)
+    return f"[view]({Path(os.path.relpath(page, out)).as_posix()})"
 
 
 COMPARED = (("ramp_avg_speed_mps", "ramp speed m/s", 2), ("mainline_avg_speed_mps", "mainline speed m/s", 2),

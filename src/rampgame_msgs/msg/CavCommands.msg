@@ -22,6 +22,10 @@ string[] v2v_sender
 string[] v2v_recipient
 uint8[] v2v_kind                # V2V_INVITATION or V2V_RESPONSE
 
+string[] game_ego               # the games the commanded CAVs played at step k, one entry per game: the
+string[] game_competitor        # ego (a commanded CAV), its competitor and the game's type
+uint8[] game_type               # (GameDecision.GAME_*); for the live view, so that every run keeps them
+
 int8 NO_LANE_CHANGE = -128
 uint8 ROLE_FREE = 0
 uint8 ROLE_LEADER = 1

@@ -10,3 +10,4 @@ float64 speed_limit             # m/s
 float64 step_length             # s
 uint32 seed                     # scenario seed
 string human_vehicle            # the vehicle a person drives through /driver_input, or empty
+string network_file            # the SUMO network the run loaded (absolute path; the live view draws its road)

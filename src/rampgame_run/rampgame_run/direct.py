@@ -29,6 +29,7 @@ from rampgame_run.run_config import RunConfig
 from rampgame_wire.records import Command, StepData
 from sumo_bridge.metrics import TRAJECTORIES_FILE, MetricsCollector
 from sumo_bridge.progress import PROGRESS_EVERY_S
+from sumo_bridge.view_record import VIEW_FILE, ViewRecorder
 
 if TYPE_CHECKING:
     from sumo_bridge.scenario_run import ScenarioRun
@@ -89,14 +90,18 @@ class DirectAgents:
         return self.channel.outputs(data.step, self.host.step(data.step, cavs, radar, inbox))
 
 
-def run_direct(core: ScenarioRun, agents: DirectAgents, observe: Callable[[StepData], None] | None = None) -> None:
-    """Run the scenario to its end; ``observe`` sees every step's data (metrics, recording)."""
+def run_direct(core: ScenarioRun, agents: DirectAgents, observe: Callable[[StepData], None] | None = None,
+               view: ViewRecorder | None = None) -> None:
+    """Run the scenario to its end; ``observe`` sees every step's data (metrics, recording), ``view`` every
+    step's data with the commands applied at it."""
     while not core.finished:
         data = core.current
         if observe is not None:
             observe(data)
         commands, declared = agents.step(data)
-        core.advance(commands, declared)
+        outcome = core.advance(commands, declared)
+        if view is not None:
+            view.observe(data, outcome.applied)
     if observe is not None:
         observe(core.current)
 
@@ -107,10 +112,12 @@ def run_direct_mode(config: RunConfig) -> dict:
     config.out.mkdir(parents=True, exist_ok=True)
     start = time.monotonic()
     code_revision()  # the code as the run starts (cached): what metrics.json records, whatever changes later
+    from sumo_bridge.frame import road_of
     from sumo_bridge.scenario_run import ScenarioRun
 
     core = ScenarioRun(scenario, config.out / "sumo")
     collector = MetricsCollector(scenario.bridge.step_length, core.frame.merge_zone_length)
+    view = ViewRecorder(scenario.bridge.step_length, road_of(core.net_file, core.frame), core.human_vehicle)
     last = [time.monotonic()]
 
     def observe(data: StepData) -> None:
@@ -120,13 +127,14 @@ def run_direct_mode(config: RunConfig) -> dict:
             print(f"[rampgame] {core.progress().line(last[0] - start)}", file=sys.stderr, flush=True)
 
     try:
-        run_direct(core, DirectAgents(core, config.strategy_name, config.strategy), observe)
+        run_direct(core, DirectAgents(core, config.strategy_name, config.strategy), observe, view)
     finally:
         core.close()
     summary = {"steps": core.current.step, "sim_time_s": core.current.time, "truncated": core.truncated,
                **vars(core.counters)}
     collected = collector.result(FuelModel.load())
     collector.write_trajectories(config.out / TRAJECTORIES_FILE)
+    view.write(config.out / VIEW_FILE)
     metrics = assemble_metrics(config, collected, summary, core.tripinfo_file,
                                lambda v: 1 if core.is_ramp_vehicle(v) else 0, time.monotonic() - start)
     write_json(config.out / "metrics.json", metrics)

@@ -24,6 +24,7 @@ from rampgame_run.results import write_json
 from rampgame_run.run_config import RunConfig
 from rampgame_wire.config import flatten
 from sumo_bridge.metrics import COLLECTED_FILE, TRAJECTORIES_FILE, VEHICLES_FILE
+from sumo_bridge.view_record import VIEW_FILE
 from sumo_bridge.progress import PROGRESS_EVERY_S, PROGRESS_FILE, Progress
 
 AUTO_DOMAINS = (1, 100)  # [from, to): a run without ROS_DOMAIN_ID gets a random domain of these
@@ -126,7 +127,8 @@ def ros_metrics(config: RunConfig, code: int, wall: float) -> dict:
     bridge_out = config.out / "sumo"
     summary = json.loads((bridge_out / "bridge_summary.json").read_text())
     collected = json.loads((bridge_out / COLLECTED_FILE).read_text())
-    (bridge_out / TRAJECTORIES_FILE).replace(config.out / TRAJECTORIES_FILE)
+    for name in (TRAJECTORIES_FILE, VIEW_FILE):
+        (bridge_out / name).replace(config.out / name)
     ramp = set(json.loads((bridge_out / VEHICLES_FILE).read_text())["ramp"])
     metrics = assemble_metrics(config, collected, summary, config.out / "sumo" / "tripinfo.xml",
                                lambda v: 1 if v in ramp else 0, wall)

@@ -114,26 +114,34 @@ def _lane_or_sentinel(lane: int | None) -> int:
 def command_batch(step: int, time_s: float, host: str, partition: tuple[int, int], commands: Sequence[Command],
                   declared: Sequence[tuple[str, str, int]] = ()) -> bytes:
     """The serialized CavCommands of one host's commands for step ``step`` at ``time_s`` (one per CAV, in
-    order), its partition ``(index, count)`` and the V2V messages it declares sent (sender, recipient, kind)."""
+    order), its partition ``(index, count)``, the V2V messages it declares sent (sender, recipient, kind) and
+    the games each CAV played (``Command.games``, flattened to the game_* arrays in the commands' order)."""
     sender, recipient, kind = zip(*declared) if declared else ((), (), ())
+    games = [(c.vehicle_id, competitor, game_type) for c in commands for competitor, game_type in c.games]
+    ego, competitor, game_type = zip(*games) if games else ((), (), ())
     return codec_of(CavCommands).encode({
         "header": _header(time_s), "step": step, "host": host, "partition_index": partition[0],
         "partition_count": partition[1], "vehicle_id": [c.vehicle_id for c in commands],
         "acceleration": [c.acceleration for c in commands],
         "target_lane": [_lane_or_sentinel(c.target_lane) for c in commands], "role": [c.role for c in commands],
         "signal_lane": [_lane_or_sentinel(c.signal_lane) for c in commands],
-        "v2v_sender": sender, "v2v_recipient": recipient, "v2v_kind": kind})
+        "v2v_sender": sender, "v2v_recipient": recipient, "v2v_kind": kind,
+        "game_ego": ego, "game_competitor": competitor, "game_type": game_type})
 
 
 def commands_from(msg: Any) -> tuple[list[Command], list[tuple[str, str, int]]]:
-    """Commands and V2V declarations of one CavCommands batch (ragged arrays are cut short)."""
+    """Commands (each with its games) and V2V declarations of one CavCommands batch (ragged arrays are cut
+    short; a game whose ego the batch does not command is dropped)."""
     ids, accelerations, lanes, roles = (msg.vehicle_id, _values(msg.acceleration), _values(msg.target_lane),
                                         _values(msg.role))
     n = min(len(ids), len(accelerations), len(lanes), len(roles))
     signals = [_lane_or_none(lane) for lane in _values(msg.signal_lane)[:n]]
     signals += [None] * (n - len(signals))
-    commands = [Command(msg.step, ids[i], accelerations[i], _lane_or_none(lanes[i]), roles[i], msg.host, signals[i])
-                for i in range(n)]
+    played: dict[str, list[tuple[str, int]]] = {}
+    for ego, competitor, game_type in zip(msg.game_ego, msg.game_competitor, _values(msg.game_type)):
+        played.setdefault(ego, []).append((competitor, int(game_type)))
+    commands = [Command(msg.step, ids[i], accelerations[i], _lane_or_none(lanes[i]), roles[i], msg.host, signals[i],
+                        tuple(played.get(ids[i], ()))) for i in range(n)]
     declared = list(zip(msg.v2v_sender, msg.v2v_recipient, _values(msg.v2v_kind)))
     return commands, declared
 

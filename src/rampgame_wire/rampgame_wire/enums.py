@@ -56,6 +56,7 @@ Rgba = tuple[float, float, float, float]
 ROLE_RGBA: dict[Role, Rgba] = {Role.FREE: (1.0, 0.0, 0.0, 1.0), Role.LEADER: (1.0, 0.55, 0.0, 1.0),
                                Role.FOLLOWER: (0.0, 0.47, 1.0, 1.0)}
 FALLBACK_RGBA: Rgba = (0.6, 0.6, 0.6, 1.0)  # a CAV that SUMO's driver model drives (no command)
+ROLE_FALLBACK = 3  # the live view's code, beside Role's, for a CAV that SUMO drives at a step (no command)
 
 
 def rgba_255(rgba: Rgba) -> tuple[int, int, int, int]:

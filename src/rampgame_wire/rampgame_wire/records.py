@@ -29,6 +29,7 @@ class Command:
     role: int = 0               # Role, for the live view
     host: str = ""              # the agent host that sent it (CavCommands.host)
     signal_lane: int | None = None  # logical lane the CAV signals it wants (its blinker), or None
+    games: tuple[tuple[str, int], ...] = ()  # the games it played at the step: (competitor, GameType), for the view
 
 
 @dataclass(frozen=True, slots=True, order=True)

@@ -47,7 +47,9 @@ from rampgame_wire.protocol import (CLOCK_QOS, INPUT_QOS, LATCHED_QOS, RECORDER_
 from rampgame_wire.records import Command
 from sumo_bridge.scenario_run import ScenarioRun, DriverInput as DriverInputRecord
 from sumo_bridge.lockstep import LockstepSession, RecorderWindow, StartupGate, readers_ready
+from sumo_bridge.frame import road_of
 from sumo_bridge.metrics import VEHICLES_FILE, MetricsCollector
+from sumo_bridge.view_record import VIEW_FILE, ViewRecorder
 from sumo_bridge.progress import PROGRESS_EVERY_S, PROGRESS_FILE
 from sumo_bridge.scenario import UNIT_RANGES, ScenarioConfig
 
@@ -84,6 +86,8 @@ class SumoBridgeNode(Node):
         self.core = ScenarioRun(scenario, self.output_dir)
         self.scenario = scenario
         self.metrics = MetricsCollector(scenario.bridge.step_length, self.core.frame.merge_zone_length)
+        self.view = ViewRecorder(scenario.bridge.step_length, road_of(self.core.net_file, self.core.frame),
+                                 self.core.human_vehicle)
         self.done = False
         has_cavs = any(d.is_cav for d in self.core.departures)
         self.hosts = self._string_list("agent_host_names", ["cav_fleet"]) if has_cavs else []
@@ -261,7 +265,9 @@ class SumoBridgeNode(Node):
         self._pacing_timer = self.create_timer(seconds, fire)
 
     def _advance(self) -> None:
+        data = self.core.current
         outcome = self.core.advance(self._commands, self._declared)
+        self.view.observe(data, outcome.applied)
         if outcome.rejected:
             vehicle_id, reason = outcome.rejected[0]
             self.get_logger().warning(f"step {self.core.current.step - 1}: rejected {len(outcome.rejected)} "
@@ -320,7 +326,8 @@ class SumoBridgeNode(Node):
         msg = ScenarioInfo(merge_zone_length=f.merge_zone_length, ramp_entry_s=f.ramp_entry_s,
                            mainline_entry_s=f.mainline_entry_s, exit_s=f.exit_s, mainline_lanes=f.mainline_lanes,
                            speed_limit=f.speed_limit, step_length=self.scenario.bridge.step_length,
-                           seed=self.scenario.demand.seed, human_vehicle=self.scenario.bridge.human_vehicle)
+                           seed=self.scenario.demand.seed, human_vehicle=self.scenario.bridge.human_vehicle,
+                           network_file=str(self.core.net_file))
         msg.header.frame_id = "merge"
         self._pub_scenario.publish(msg)
 
@@ -340,6 +347,7 @@ class SumoBridgeNode(Node):
             {"ramp": sorted(d.vehicle_id for d in self.core.departures if self.core.is_ramp_vehicle(d.vehicle_id))})
             + "\n")
         self.metrics.write(self.output_dir, FuelModel.load())
+        self.view.write(self.output_dir / VIEW_FILE)
         self.get_logger().info(f"run finished at t = {self.core.current.time:.2f} s: {summary}")
 
     def destroy_node(self) -> None:

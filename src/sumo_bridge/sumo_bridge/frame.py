@@ -132,3 +132,24 @@ def build_frame(net_file: Path, routes: Routes) -> MergeFrame:
         exit_s=offsets[routes.mainline[-1]] + lengths[routes.mainline[-1]],
         speed_limit=merge.getSpeed(),
     )
+
+
+def road_of(net_file: Path, frame: MergeFrame) -> dict:
+    """The road as the live view draws it: every lane of the net (its shape in the map frame, its width and
+    whether it is ramp, merging zone or mainline by ``frame``) and every junction's outline; plain lists."""
+    import sumolib
+
+    net = sumolib.net.readNet(str(net_file))
+    lanes = []
+    for edge in net.getEdges():
+        for lane in edge.getLanes():
+            kind = "mainline"
+            if edge.getID() in frame.ramp_edges:
+                kind = "ramp"
+            elif edge.getID() == frame.merge_edge and lane.getIndex() < frame.acceleration_lanes:
+                kind = "zone"
+            lanes.append({"id": lane.getID(), "kind": kind, "width": lane.getWidth(),
+                          "shape": [[round(x, 2), round(y, 2)] for x, y in lane.getShape()]})
+    junctions = [[[round(x, 2), round(y, 2)] for x, y in node.getShape()] for node in net.getNodes()
+                 if len(node.getShape()) >= 3]
+    return {"lanes": lanes, "junctions": junctions}

@@ -75,6 +75,7 @@ class AppliedCommands:
 
     missing: list[str] = field(default_factory=list)
     rejected: list[tuple[str, str]] = field(default_factory=list)  # (vehicle id, reason)
+    applied: list[Command] = field(default_factory=list)  # in the order of the step's active CAVs
 
 
 class ScenarioRun:
@@ -87,6 +88,7 @@ class ScenarioRun:
         self.work_dir.mkdir(parents=True, exist_ok=True)
         source = scenario.network
         net_file = Path(source.net_file) if source.net_file else build_network(source.geometry, self.work_dir)
+        self.net_file = net_file.resolve()
         self.routes = source.routes()
         self.frame: MergeFrame = build_frame(net_file, self.routes)
         drawn = departures(scenario.demand, self.frame.mainline_lanes) if demand is None else demand
@@ -160,7 +162,7 @@ class ScenarioRun:
                 continue
             accepted[command.vehicle_id] = command
             self._lease[command.vehicle_id] = command.host
-        applied = []
+        applied = outcome.applied
         for vehicle_id in self.current.active_cavs:
             command = accepted.get(vehicle_id)
             if command is None:
