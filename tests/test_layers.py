@@ -1,4 +1,5 @@
-"""The layers say what they are: the import rules of docs/architecture.md, read from its table, and no cycle.
+"""The layers say what they are: the import rules of docs/architecture.md, read from its table, and no cycle;
+its package table names every module.
 
 The import graph is read from the sources (every ``import`` and ``from ... import``, also inside functions:
 a late import is still a dependency) of src/'s packages, benchmarks/ and examples/, so a violation fails here
@@ -182,3 +183,34 @@ def test_a_bag_is_analysed_without_sumo_installed(tmp_path):
     result = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert result.returncode == 0, result.stderr
     assert '"avg_speed_mps": 10.0' in result.stdout
+
+
+PACKAGE_ROW = re.compile(r"^\| `(\w+)` \| (.*) \|$", re.M)
+
+
+def undocumented_modules(document: str, src: Path) -> list[str]:
+    """The modules (and subpackages) of each package that its row of the document's package table does not name."""
+    rows = {m.group(1): m.group(2) for m in PACKAGE_ROW.finditer(document)}
+    missing = []
+    for package in sorted(p for p in src.iterdir() if (p / "package.xml").is_file() and (p / p.name).is_dir()):
+        code = package / package.name
+        names = [p.name for p in code.glob("*.py") if p.name != "__init__.py"]
+        names += [f"{p.name}/" for p in code.iterdir() if (p / "__init__.py").is_file()]
+        missing += [f"{package.name}: {name}" for name in sorted(names)
+                    if f"`{name}" not in rows.get(package.name, "") and f"`{name.rstrip('/')}`" not in
+                    rows.get(package.name, "")]
+    return missing
+
+
+def test_the_package_table_names_every_module():
+    assert undocumented_modules(RULES_DOC.read_text(), REPO / "src") == []
+
+
+def test_a_module_missing_from_the_package_table_is_named(tmp_path):
+    package = tmp_path / "src" / "demo_pkg"
+    (package / "demo_pkg").mkdir(parents=True)
+    (package / "package.xml").write_text("<package/>")
+    (package / "demo_pkg" / "told.py").write_text("")
+    (package / "demo_pkg" / "untold.py").write_text("")
+    document = "| package | responsibility |\n| --- | --- |\n| `demo_pkg` | `told.py` (a job) |\n"
+    assert undocumented_modules(document, tmp_path / "src") == ["demo_pkg: untold.py"]

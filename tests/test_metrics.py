@@ -7,7 +7,7 @@ import json
 import numpy as np
 import pytest
 
-from rampgame_experiments.report import mean_ci
+from rampgame_experiments.cells import mean_ci
 from rampgame_run.direct import run_direct_mode
 from rampgame_run.run_config import RunConfig
 from rampgame_fuel import FuelModel

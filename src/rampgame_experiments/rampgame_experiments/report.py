@@ -1,48 +1,23 @@
-"""report.md and the plots from results.csv: Tables 4-5 beside the paper's, safety (each run linked to its view
-page), figures, and with several strategies in one sweep, the strategies side by side; with several parameter
-variants, the variants side by side. report.html beside it is the same report as one page."""
+"""report.md from results.csv: Tables 4-5 beside the paper's, safety (each run linked to its view page), the
+figures (:mod:`rampgame_experiments.report_figures`), and with several strategies in one sweep, the strategies
+side by side; with several parameter variants, the variants side by side. report.html beside it is the same
+report as one page."""
 
 from __future__ import annotations
 
 import math
 import os
-import statistics
-from collections import defaultdict
 from pathlib import Path
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-import numpy as np  # noqa: E402
-
-from rampgame_experiments.fidelity import MIN_SEEDS, fidelity_figures, fidelity_table, t_975  # noqa: E402
-from rampgame_experiments.live_view import VIEW_PAGE, view_page_of  # noqa: E402
-from rampgame_experiments.overrides import describe, load_variants  # noqa: E402
-from rampgame_experiments.paper import LEVELS, PAPER_FUEL, PAPER_SPEED, PENETRATIONS  # noqa: E402
-from rampgame_experiments.report_page import write_report_page  # noqa: E402
-from rampgame_run.results import VARIANTS_FILE, read_csv  # noqa: E402
-from sumo_bridge.view_record import VIEW_FILE  # noqa: E402
-
-
-def cell_values(rows: list[dict], column: str) -> dict[tuple[float, float], list[float]]:
-    """(demand, penetration) -> values of ``column`` over seeds (successful runs only)."""
-    values: dict[tuple[float, float], list[float]] = defaultdict(list)
-    for r in rows:
-        if r["status"] == "ok" and isinstance(r[column], float) and math.isfinite(r[column]):
-            values[(r["demand"], r["penetration"])].append(r[column])
-    return values
-
-
-def mean_ci(values: list[float]) -> tuple[float, float]:
-    """Mean and half width of its 95 % confidence interval (Student t; 0 for one value)."""
-    if not values:
-        return math.nan, math.nan
-    mean = statistics.fmean(values)
-    if len(values) < 2:
-        return mean, 0.0
-    t = t_975(len(values) - 1)
-    return mean, t * statistics.stdev(values) / math.sqrt(len(values))
+from rampgame_experiments.cells import COMPARED, cell_runs, cell_values, mean_ci, of_strategy, strategies_of
+from rampgame_experiments.fidelity import MIN_SEEDS, fidelity_figures, fidelity_table
+from rampgame_experiments.live_view import VIEW_PAGE, view_page_of
+from rampgame_experiments.overrides import describe, load_variants
+from rampgame_experiments.paper import LEVELS, PAPER_FUEL, PAPER_SPEED, PENETRATIONS
+from rampgame_experiments.report_figures import lines_vs_penetration, speed_fuel_bars, strategy_bars, time_space
+from rampgame_experiments.report_page import write_report_page
+from rampgame_run.results import VARIANTS_FILE, read_csv
+from sumo_bridge.view_record import VIEW_FILE
 
 
 def _fmt(mean: float, ci: float, digits: int = 2) -> str:
@@ -86,22 +61,6 @@ def _table(rows: list[dict], quantity: str, paper: dict, unit: str, better: str,
             lines.append(f"| | {change} | " + " | ".join(changes) + " |")
         lines.append("")
     return lines
-
-
-def strategies_of(rows: list[dict]) -> list[str]:
-    """The strategies of a sweep's runs with CAVs, in the sweep's order (empty for an older results.csv)."""
-    return list(dict.fromkeys(r["strategy"] for r in rows if r["strategy"]))
-
-
-def of_strategy(rows: list[dict], strategy: str) -> list[dict]:
-    """The runs of one strategy and the runs without CAVs (their common baseline)."""
-    return [r for r in rows if r["strategy"] in ("", strategy)]
-
-
-def cell_runs(rows: list[dict], demand: float, penetration: float, strategy: str) -> list[dict]:
-    """The successful runs of one cell of one strategy ("": the runs without CAVs)."""
-    return [r for r in rows if r["status"] == "ok" and r["demand"] == demand and r["penetration"] == penetration
-            and r["strategy"] == strategy]
 
 
 def write_report(out: Path) -> Path:
@@ -156,10 +115,10 @@ def write_report(out: Path) -> Path:
                      f"{r['wall_time_s']:.0f} | {_view_link(r, out)} |")
     lines += ["", "## Figures", "", "![speed](fig4_speed.png)", "", "![fuel](fig5_fuel.png)", "",
               "![lines](vs_penetration.png)", "", "![time-space](time_space.png)", ""]
-    _bars(rows, demands, "avg_speed_mps", PAPER_SPEED, "average speed (m/s)", out / "fig4_speed.png")
-    _bars(rows, demands, "fuel_g_per_mile", PAPER_FUEL, "fuel (g/mile, MOVESTAR)", out / "fig5_fuel.png")
-    _lines(rows, demands, out / "vs_penetration.png")
-    _time_space(rows, demands, out / "time_space.png")
+    speed_fuel_bars(rows, demands, "avg_speed_mps", PAPER_SPEED, "average speed (m/s)", out / "fig4_speed.png")
+    speed_fuel_bars(rows, demands, "fuel_g_per_mile", PAPER_FUEL, "fuel (g/mile, MOVESTAR)", out / "fig5_fuel.png")
+    lines_vs_penetration(rows, demands, out / "vs_penetration.png")
+    time_space(rows, demands, out / "time_space.png")
     if len(seeds) >= MIN_SEEDS:
         lines += ["## The paper's single runs among the platform's (docs/fidelity.md)", "",
                   "The paper ran one simulation per cell: its value against the spread of the platform's single "
@@ -168,7 +127,7 @@ def write_report(out: Path) -> Path:
         lines += [""] + [f"![{path.stem}]({path.name})" for path in fidelity_figures(rows, out)] + [""]
     if len(strategies) > 1:
         lines += _comparison(first_variant, strategies, demands)
-        _strategy_bars(first_variant, strategies, demands, out / "strategies.png")
+        strategy_bars(first_variant, strategies, demands, out / "strategies.png")
     if len(variants) > 1:
         lines += _variant_table(all_rows, variants, demands)
     report = out / "report.md"
@@ -187,10 +146,6 @@ def _view_link(row: dict, out: Path) -> str:
     if not page.is_file() or page.stat().st_mtime < record.stat().st_mtime:
         view_page_of(run_dir)
     return f"[view]({Path(os.path.relpath(page, out)).as_posix()})"
-
-
-COMPARED = (("ramp_avg_speed_mps", "ramp speed m/s", 2), ("mainline_avg_speed_mps", "mainline speed m/s", 2),
-            ("ramp_fuel_g_per_mile", "ramp fuel g/mile", 1), ("mainline_fuel_g_per_mile", "mainline fuel g/mile", 1))
 
 
 def _variants(out: Path) -> list[dict]:
@@ -277,105 +232,3 @@ def _paired(rows: list[dict], strategies: list[str], demands: list[float]) -> li
                 lines.append(f"| {demand:g} | {penetration:.0%} | {strategy} | {len(cells[0])} | "
                              + " | ".join(stats) + " |")
     return lines + [""]
-
-
-def _strategy_bars(rows: list[dict], strategies: list[str], demands: list[float], path: Path) -> None:
-    """Ramp speed and ramp fuel per demand and penetration, one bar per strategy (95 % CI as error bars)."""
-    fig, axes = plt.subplots(2, len(demands), figsize=(4.5 * len(demands), 7), squeeze=False)
-    width = 0.8 / len(strategies)
-    for col, demand in enumerate(demands):
-        for row_i, (column, label, _) in enumerate(COMPARED[::2]):
-            ax = axes[row_i][col]
-            base, base_ci = mean_ci([r[column] for r in cell_runs(rows, demand, 0.0, "")])
-            if not math.isnan(base):
-                ax.axhspan(base - base_ci, base + base_ci, color="0.85")
-                ax.axhline(base, color="0.4", linewidth=1, label="no CAVs")
-            x = np.arange(len(PENETRATIONS) - 1)
-            for k, strategy in enumerate(strategies):
-                means, ci = zip(*(mean_ci([r[column] for r in cell_runs(rows, demand, p, strategy)])
-                                  for p in PENETRATIONS[1:]))
-                ax.bar(x + (k - (len(strategies) - 1) / 2) * width, means, width * 0.9, yerr=ci, capsize=3,
-                       color=f"C{k}", label=strategy)
-            ax.set_xticks(x, [f"{p:.0%}" for p in PENETRATIONS[1:]])
-            ax.set_title(f"{LEVELS.get(demand, f'{demand:g} veh/h')}: {label}", fontsize=10)
-            ax.grid(axis="y", alpha=0.3)
-    axes[0][0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def _bars(rows, demands, quantity, paper, label, path: Path) -> None:
-    fig, axes = plt.subplots(1, 2, figsize=(12, 4.2), sharey=True)
-    width = 0.2
-    for ax, cls in zip(axes, ("ramp", "mainline")):
-        values = cell_values(rows, f"{cls}_{quantity}")
-        x = np.arange(len(demands))
-        for k, pen in enumerate(PENETRATIONS):
-            ours, ci = zip(*(mean_ci(values.get((d, pen), [])) for d in demands))
-            theirs = [paper.get((d, cls), (math.nan,) * 4)[k] for d in demands]
-            ax.bar(x + (k - 1.5) * width, ours, width * 0.9, yerr=ci, capsize=3, label=f"ours {pen:.0%}",
-                   color=f"C{k}")
-            ax.bar(x + (k - 1.5) * width, theirs, width * 0.9, fill=False, edgecolor="k", hatch="//",
-                   label="paper" if k == 0 else None)
-        ax.set_xticks(x, [LEVELS.get(d, f"{d:g}") + f"\n{d:g} veh/h" for d in demands])
-        ax.set_title(f"{cls} vehicles")
-        ax.set_ylabel(label)
-        ax.grid(axis="y", alpha=0.3)
-    axes[0].legend(fontsize=8, ncol=2)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def _lines(rows, demands, path: Path) -> None:
-    fig, axes = plt.subplots(2, 2, figsize=(11, 7), sharex=True)
-    for col, cls in enumerate(("ramp", "mainline")):
-        for row_i, (quantity, paper, label) in enumerate((("avg_speed_mps", PAPER_SPEED, "speed (m/s)"),
-                                                          ("fuel_g_per_mile", PAPER_FUEL, "fuel (g/mile)"))):
-            ax = axes[row_i][col]
-            values = cell_values(rows, f"{cls}_{quantity}")
-            for k, d in enumerate(demands):
-                means, ci = zip(*(mean_ci(values.get((d, p), [])) for p in PENETRATIONS))
-                ax.errorbar([p * 100 for p in PENETRATIONS], means, yerr=ci, fmt="-o", capsize=3, color=f"C{k}",
-                            label=f"ours {d:g} veh/h")
-                if (d, cls) in paper:
-                    ax.plot([p * 100 for p in PENETRATIONS], paper[(d, cls)], "--", color=f"C{k}", alpha=0.6,
-                            label=f"paper {d:g}")
-            ax.set_title(f"{cls}: {label}")
-            ax.set_xlabel("CAV penetration (%)")
-            ax.grid(alpha=0.3)
-    axes[0][0].legend(fontsize=8)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
-def _time_space(rows, demands, path: Path) -> None:
-    first_seed = min(int(r["seed"]) for r in rows)
-    fig, axes = plt.subplots(len(demands), len(PENETRATIONS), figsize=(14, 3 * len(demands)), squeeze=False,
-                             sharex=True, sharey=True)
-    for i, d in enumerate(demands):
-        for j, pen in enumerate(PENETRATIONS):
-            ax = axes[i][j]
-            ax.set_title(f"{d:g} veh/h, {pen:.0%} CAVs", fontsize=9)
-            run = next((r for r in rows if r["demand"] == d and r["penetration"] == pen
-                        and int(r["seed"]) == first_seed and r["status"] == "ok"), None)
-            traj = Path(run["run_dir"]) / "trajectories.npz" if run else None
-            if traj is None or not traj.exists():
-                continue
-            data = np.load(traj)
-            near = (data["s"] > -250) & (data["s"] < 200) & (data["time"] < 900)
-            ax.scatter(data["time"][near], data["s"][near], c=data["speed"][near], s=0.3, cmap="RdYlGn",
-                       vmin=0, vmax=20, rasterized=True)
-            ax.axhline(0, color="k", linewidth=0.5)
-            ax.axhline(89, color="k", linewidth=0.5, linestyle=":")
-    for ax in axes[-1]:
-        ax.set_xlabel("time (s)")
-    for row in axes:
-        row[0].set_ylabel("s (m)")
-    fig.suptitle("time-space diagrams of the merge area (first 900 s; colour: speed 0-20 m/s; "
-                 "merge point and end of zone marked)")
-    fig.tight_layout()
-    fig.savefig(path, dpi=100)
-    plt.close(fig)

@@ -13,7 +13,7 @@ import math
 import statistics
 from pathlib import Path
 
-from rampgame_experiments.report import cell_values
+from rampgame_experiments.cells import cell_values
 from rampgame_run.results import read_csv
 
 BASELINE_CAMPAIGN = "grid"
