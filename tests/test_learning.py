@@ -288,8 +288,9 @@ def test_the_demonstrator_in_direct_mode_gives_the_games_run_metric_for_metric(t
 
 
 def test_training_the_moves_is_reproducible_with_any_jobs_and_resumed_and_writes_the_clone_beside_it(tmp_path):
-    tiny = ["train", "--actions", "moves", "--penetrations", "0.7", "--demonstration-seeds", "1", "--dagger-rounds",
-            "1", "--population", "2", "--episode-seeds", "1", "--duration", "20", "--end-time", "40", "--hidden", "4"]
+    tiny = ["train", "--actions", "moves", "--demands", "3400", "--penetrations", "0.7", "--demonstration-seeds", "1",
+            "--dagger-rounds", "1", "--population", "2", "--episode-seeds", "1", "--selection-seeds", "1",
+            "--duration", "20", "--end-time", "40", "--hidden", "4"]
     # "1": one generation, then continued from its checkpoint to two; "2": two at once, with two jobs
     for jobs, generations in (("1", "1"), ("1", "2"), ("2", "2")):
         result = _cli(*tiny, "--generations", generations, "--jobs", jobs, "--out", str(tmp_path / jobs / "m.npz"))
@@ -299,15 +300,22 @@ def test_training_the_moves_is_reproducible_with_any_jobs_and_resumed_and_writes
     clone_one, clone_two = (PolicyNetwork.load(tmp_path / jobs / "m_clone.npz") for jobs in ("1", "2"))
     assert np.array_equal(one.flat(), two.flat()) and np.array_equal(clone_one.flat(), clone_two.flat())
     assert one.actions == clone_one.actions == "moves" and one.decision_interval_steps == 25
-    assert not np.array_equal(one.flat(), clone_one.flat())  # CMA-ES moved the mean
+    # generation 0's mean is the clone; CMA-ES moved generation 1's away from it
+    assert np.array_equal(one.flat(), clone_one.flat()) == (one.provenance["shipped_generation"] == 0)
     assert one.provenance["command"].startswith("rampgame train --actions moves") and "--sigma 0.05" in \
         one.provenance["command"]
     assert [r["round"] for r in one.provenance["clone"]["rounds"]] == [0, 1]
+    # the seeds of every stage in the provenance, the shipped generation chosen on the selection seeds
+    assert one.provenance["seeds"] == {"demonstration": [2000], "dagger": [3000], "training": [1000, 1001],
+                                       "selection": [4000], "evaluation": list(range(1, 11))}
+    history = one.provenance["history"]
+    assert one.provenance["shipped_generation"] == max(range(2), key=lambda g: history[g]["selection_fitness"])
+    assert "--demands 3400" in one.provenance["command"] and "--selection-seeds 1" in one.provenance["command"]
     assert len(one.provenance["history"]) == 2 and len((tmp_path / "1" / "m.csv").read_text().splitlines()) == 3
     other = _cli(*tiny, "--generations", "2", "--sigma", "0.1", "--out", str(tmp_path / "1" / "m.npz"))
     assert other.returncode == 2 and "other settings (sigma: 0.05 there, 0.1 here)" in other.stderr
     run = _cli("run", "--demand", "3400", "--penetration", "0.7", "--duration", "10", "--mode", "direct",
                "--strategy", f"policy:{tmp_path / '1' / 'm_clone.npz'}", "--out", str(tmp_path / "run"))
     assert run.returncode == 0, run.stderr
-    wrong = _cli("train", "--actions", "moves", "--elite", "2", "--out", str(tmp_path / "x.npz"))
-    assert wrong.returncode == 2 and "not an option of --actions moves: --elite" in wrong.stderr
+    wrong = _cli("train", "--actions", "moves", "--elite", "2", "--demand", "2400", "--out", str(tmp_path / "x.npz"))
+    assert wrong.returncode == 2 and "not an option of --actions moves: --elite, --demand" in wrong.stderr

@@ -40,7 +40,8 @@ def _train_continuous(args: argparse.Namespace, scenario: ScenarioConfig,
     _refuse_others(args, "continuous", MOVES_ONLY)
     duration = TRAINING_DURATION if args.duration is None else args.duration
     end_time = TRAINING_END_TIME if args.end_time is None else args.end_time
-    env = EnvConfig(demand=args.demand, duration=duration, end_time=end_time, scenario=scenario, strategy=strategy)
+    demand = _or(args.demand, CONTINUOUS_DEMAND)
+    env = EnvConfig(demand=demand, duration=duration, end_time=end_time, scenario=scenario, strategy=strategy)
     config = TrainConfig(seed=args.seed, generations=_or(args.generations, TrainConfig.generations),
                          population=_or(args.population, TrainConfig.population),
                          elite=_or(args.elite, TrainConfig.elite), hidden=_or(args.hidden, TrainConfig.hidden),
@@ -50,7 +51,7 @@ def _train_continuous(args: argparse.Namespace, scenario: ScenarioConfig,
     network = train(config, args.jobs, args.out.with_suffix(".csv"))
     command = (f"rampgame train --out {args.out} --seed {args.seed} --generations {config.generations} --population "
                f"{config.population} --elite {config.elite} --hidden {','.join(map(str, config.hidden))} "
-               f"--demand {args.demand:g} --penetrations {','.join(f'{p:g}' for p in config.penetrations)} "
+               f"--demand {demand:g} --penetrations {','.join(f'{p:g}' for p in config.penetrations)} "
                f"--duration {duration:g} --end-time {end_time:g}")
     return network, command, f"history: {args.out.with_suffix('.csv')}"
 
@@ -68,36 +69,42 @@ def _train_moves(args: argparse.Namespace, scenario: ScenarioConfig,
     duration = MOVES_EPISODE_DURATION if args.duration is None else args.duration
     end_time = MOVES_EPISODE_END_TIME if args.end_time is None else args.end_time
     interval = _or(args.decision_interval_steps, MOVES_DECISION_INTERVAL_STEPS)
-    env = EnvConfig(demand=args.demand, duration=duration, end_time=end_time, scenario=scenario, strategy=strategy,
+    d = MovesTrainConfig
+    demands = _or(args.demands, d.demands)
+    env = EnvConfig(demand=demands[0], duration=duration, end_time=end_time, scenario=scenario, strategy=strategy,
                     actions="moves", decision_interval_steps=interval,
                     reward=RewardConfig(kind="merge"))
-    d = MovesTrainConfig
     config = MovesTrainConfig(
-        seed=args.seed, hidden=_or(args.hidden, d.hidden), penetrations=_or(args.penetrations, d.penetrations),
+        seed=args.seed, hidden=_or(args.hidden, d.hidden), demands=tuple(demands),
+        penetrations=_or(args.penetrations, d.penetrations),
         demonstration_seeds=_or(args.demonstration_seeds, d.demonstration_seeds),
         dagger_rounds=_or(args.dagger_rounds, d.dagger_rounds), generations=_or(args.generations, d.generations),
         population=_or(args.population, d.population), episode_seeds=_or(args.episode_seeds, d.episode_seeds),
-        sigma=_or(args.sigma, d.sigma), env=env)
-    _check_scenarios(env, config.penetrations, args.seed)
+        selection_seeds=_or(args.selection_seeds, d.selection_seeds), sigma=_or(args.sigma, d.sigma), env=env)
+    for episode_env in config.envs():  # every episode's scenario checked before the training starts
+        episode_env.scenario_for(args.seed)
     args.out.parent.mkdir(parents=True, exist_ok=True)
     clone_path = args.out.with_name(args.out.stem + "_clone.npz")
     history, checkpoint = args.out.with_suffix(".csv"), args.out.with_suffix(".checkpoint.pkl")
     cloned, improved = train_moves(config, args.jobs, history, checkpoint_file=checkpoint)
     command = (f"rampgame train --actions moves --out {args.out} --seed {args.seed} --hidden "
-               f"{','.join(map(str, config.hidden))} --demand {args.demand:g} --penetrations "
+               f"{','.join(map(str, config.hidden))} --demands {','.join(f'{x:g}' for x in config.demands)} "
+               f"--penetrations "
                f"{','.join(f'{p:g}' for p in config.penetrations)} --duration {duration:g} --end-time {end_time:g} "
                f"--decision-interval-steps {interval} --demonstration-seeds "
                f"{config.demonstration_seeds} --dagger-rounds {config.dagger_rounds} --generations "
                f"{config.generations} --population {config.population} --episode-seeds {config.episode_seeds} "
-               f"--sigma {config.sigma:g}")
+               f"--selection-seeds {config.selection_seeds} --sigma {config.sigma:g}")
     cloned.provenance["command"] = command + " (this file: the clone, before CMA-ES)"
     cloned.save(clone_path)
     return improved, command, (f"the clone before CMA-ES: {clone_path}; history: {history}; "
                                f"state to resume or continue from: {checkpoint}")
 
 
-MOVES_ONLY = ("decision_interval_steps", "demonstration_seeds", "dagger_rounds", "episode_seeds", "sigma")
-CONTINUOUS_ONLY = ("elite",)
+MOVES_ONLY = ("decision_interval_steps", "demonstration_seeds", "dagger_rounds", "episode_seeds", "selection_seeds",
+              "sigma", "demands")
+CONTINUOUS_ONLY = ("elite", "demand")
+CONTINUOUS_DEMAND = 3400.0  # veh/h: the continuous training's episodes
 
 
 def _refuse_others(args: argparse.Namespace, actions: str, options: tuple[str, ...]) -> None:
@@ -147,7 +154,10 @@ def add_train(sub) -> None:
                        f"(default {c.elite})")
     learn.add_argument("--hidden", type=ints, help="hidden layer widths, comma-separated "
                        f"{both('hidden', listed)}")
-    learn.add_argument("--demand", type=float, default=3400.0, help="the episodes' demand, veh/h (default 3400)")
+    learn.add_argument("--demand", type=float, help="continuous: the episodes' demand, veh/h (default "
+                       f"{CONTINUOUS_DEMAND:g})")
+    learn.add_argument("--demands", type=floats, help="moves: the training's demands, veh/h, every one at every "
+                       f"penetration in every stage (default {','.join(f'{x:g}' for x in m.demands)})")
     learn.add_argument("--penetrations", type=floats, help="one episode per CAV share per candidate and seed "
                        f"{both('penetrations', listed)}")
     learn.add_argument("--duration", type=float, help="the episodes' demand window, s (default "
@@ -163,6 +173,9 @@ def add_train(sub) -> None:
                        f"(default {m.dagger_rounds})")
     learn.add_argument("--episode-seeds", type=int, help="moves: traffic seeds per generation, each at every "
                        f"penetration (default {m.episode_seeds})")
+    learn.add_argument("--selection-seeds", type=int, help="moves: traffic seeds, at every demand and penetration, "
+                       "on which each generation's mean is scored to choose the one shipped (default "
+                       f"{m.selection_seeds})")
     learn.add_argument("--sigma", type=float, help=f"moves: CMA-ES's initial step size (default {m.sigma:g})")
     learn.add_argument("--config", type=Path, help="scenario YAML (default: the calibrated scenario)")
     learn.add_argument("--strategy-config", type=Path, help="strategy parameter YAML: the safety filter's")

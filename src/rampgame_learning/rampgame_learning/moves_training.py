@@ -10,13 +10,17 @@
    variant for many parameters and few evaluations) from the clone's parameters; each generation's candidates and
    its mean run the same episodes (common random numbers: ``episode_seeds`` seeds at each penetration) in the
    learning environment with the moves as actions and the shared merge reward; a candidate's fitness is its mean
-   episode return (:attr:`~rampgame_learning.training.EpisodeResult.team_reward`). The final policy is the
-   search's mean.
+   episode return (:attr:`~rampgame_learning.training.EpisodeResult.team_reward`).
+4. **Selection**: each generation's mean also runs ``selection_seeds`` episodes of their own; the policy shipped
+   is the generation mean that scored best there, chosen by the trainer, before any evaluation run.
 
-Seeds: demonstrations from ``DEMONSTRATION_SEED_BASE``, DAgger's runs from ``DAGGER_SEED_BASE``, generation g's
-episodes from ``TRAINING_SEED_BASE + g * episode_seeds``: never an evaluation seed (1-5). The same settings and
-``seed`` give the same two policies bit for bit, with any number of jobs (one BLAS thread for the fit), and
-when stopped and resumed from the checkpoint kept after each stage (:mod:`rampgame_learning.checkpoint`).
+Every stage runs every training demand (``demands``: both rows of the comparison by default) at every training
+penetration. The seeds (:func:`seed_split`): demonstrations from ``DEMONSTRATION_SEED_BASE``, DAgger's runs from
+``DAGGER_SEED_BASE``, generation g's episodes from ``TRAINING_SEED_BASE + g * episode_seeds``, the selection's
+from ``SELECTION_SEED_BASE``; disjoint from each other and from :data:`EVALUATION_SEEDS` (checked before a
+training starts), and written in the policy's provenance. The same settings and ``seed`` give the same two
+policies bit for bit, with any number of jobs (one BLAS thread for the fit), and when stopped and resumed from
+the checkpoint kept after each stage (:mod:`rampgame_learning.checkpoint`).
 """
 
 from __future__ import annotations
@@ -42,6 +46,8 @@ from rampgame_learning.training import TRAINING_SEED_BASE, EpisodeResult, run_ep
 
 DEMONSTRATION_SEED_BASE = 2000
 DAGGER_SEED_BASE = 3000
+SELECTION_SEED_BASE = 4000
+EVALUATION_SEEDS = tuple(range(1, 11))  # the comparison's seeds 1-5 and five more: never trained or selected on
 MOVES_EPISODE_DURATION = 120.0  # s of demand per episode: two to three queues at the ramp at 3400 veh/h
 MOVES_EPISODE_END_TIME = 300.0  # s: an episode ends here at the latest (a policy that blocks the ramp is cut)
 MOVES_DECISION_INTERVAL_STEPS = 25  # 0.5 s at 0.02 s: the peers decide at 1-5 Hz
@@ -58,6 +64,7 @@ class MovesTrainConfig:
 
     seed: int = 1
     hidden: tuple[int, ...] = (16,)
+    demands: tuple[float, ...] = (2400.0, 3400.0)
     penetrations: tuple[float, ...] = (0.3, 0.7, 1.0)
     demonstration_seeds: int = 2
     dagger_rounds: int = 2
@@ -65,6 +72,7 @@ class MovesTrainConfig:
     generations: int = 10
     population: int = 8
     episode_seeds: int = 2
+    selection_seeds: int = 2
     sigma: float = 0.05           # CMA-ES's initial step size, in the parameters' units
     env: EnvConfig = field(default_factory=_moves_env)
 
@@ -72,7 +80,8 @@ class MovesTrainConfig:
         if self.env.actions != "moves":
             raise ValueError(f"the moves trainer needs an environment with actions='moves', got {self.env.actions!r}")
         counts = {"demonstration_seeds": self.demonstration_seeds, "sample_every": self.sample_every,
-                  "generations": self.generations, "episode_seeds": self.episode_seeds}
+                  "generations": self.generations, "episode_seeds": self.episode_seeds,
+                  "selection_seeds": self.selection_seeds}
         if self.dagger_rounds < 0 or min(counts.values()) < 1 or self.population < 2:
             raise ValueError(f"need dagger_rounds >= 0, population >= 2 and each of {sorted(counts)} >= 1, got "
                              f"{self.dagger_rounds}, {self.population}, {counts}")
@@ -82,16 +91,48 @@ class MovesTrainConfig:
             raise ValueError(f"hidden layer widths must be >= 1, got {self.hidden}")
         if not self.penetrations or not all(0.0 < p <= 1.0 for p in self.penetrations):
             raise ValueError(f"training penetrations must be in (0, 1], got {self.penetrations}")
+        if not self.demands or not all(np.isfinite(d) and d > 0 for d in self.demands):
+            raise ValueError(f"training demands must be finite and > 0 veh/h, got {self.demands}")
+        check_disjoint(seed_split(self))
+
+    def envs(self) -> list[EnvConfig]:
+        """Every training environment: each demand at each penetration."""
+        return [dataclasses.replace(self.env, demand=d, penetration=p) for d in self.demands
+                for p in self.penetrations]
 
     def settings(self) -> dict:
         """The settings as the provenance records them."""
         env = self.env
-        return {"seed": self.seed, "hidden": list(self.hidden), "penetrations": list(self.penetrations),
+        return {"seed": self.seed, "hidden": list(self.hidden), "demands": list(self.demands),
+                "penetrations": list(self.penetrations),
                 "demonstration_seeds": self.demonstration_seeds, "dagger_rounds": self.dagger_rounds,
                 "sample_every": self.sample_every, "generations": self.generations, "population": self.population,
-                "episode_seeds": self.episode_seeds, "sigma": self.sigma, "demand": env.demand,
+                "episode_seeds": self.episode_seeds, "selection_seeds": self.selection_seeds, "sigma": self.sigma,
                 "duration": env.duration, "end_time": env.end_time,
                 "decision_interval_steps": env.decision_interval_steps, "reward": dataclasses.asdict(env.reward)}
+
+
+def seed_split(config: MovesTrainConfig) -> dict[str, list[int]]:
+    """The traffic seeds of each stage (module docstring), in the order the trainer uses them, and the
+    evaluation's: DAgger's round r runs ``dagger[(r - 1) * E:r * E]`` (E environments, in :meth:`envs`' order),
+    generation g ``training[g * episode_seeds:(g + 1) * episode_seeds]`` at every environment."""
+    environments = len(config.demands) * len(config.penetrations)
+    return {"demonstration": [DEMONSTRATION_SEED_BASE + k for k in range(config.demonstration_seeds)],
+            "dagger": [DAGGER_SEED_BASE + k for k in range(config.dagger_rounds * environments)],
+            "training": [TRAINING_SEED_BASE + k for k in range(config.generations * config.episode_seeds)],
+            "selection": [SELECTION_SEED_BASE + k for k in range(config.selection_seeds)],
+            "evaluation": list(EVALUATION_SEEDS)}
+
+
+def check_disjoint(split: dict[str, list[int]]) -> None:
+    """ValueError naming two stages that share a seed."""
+    names = list(split)
+    for i, a in enumerate(names):
+        for b in names[i + 1:]:
+            shared = sorted(set(split[a]) & set(split[b]))
+            if shared:
+                raise ValueError(f"the {a} and {b} seeds overlap ({shared[:3]}...): fewer generations, rounds or "
+                                 f"seeds per stage")
 
 
 def _demonstrate(task: tuple[EnvConfig, int, PolicyNetwork | None, int]) -> tuple[np.ndarray, np.ndarray]:
@@ -116,17 +157,16 @@ def _fit(vectors: list[np.ndarray], moves: list[np.ndarray], config: MovesTrainC
 def clone(config: MovesTrainConfig, pool: ProcessPoolExecutor, progress: Callable[[str], None] = print) \
         -> PolicyNetwork:
     """Steps 1-2 (module docstring): the clone, its demonstrations' counts and accuracy in its provenance."""
-    envs = [dataclasses.replace(config.env, penetration=p) for p in config.penetrations]
-    tasks = [(env, DEMONSTRATION_SEED_BASE + k, None, config.sample_every) for env in envs
-             for k in range(config.demonstration_seeds)]
+    envs, seeds = config.envs(), seed_split(config)
+    tasks = [(env, seed, None, config.sample_every) for env in envs for seed in seeds["demonstration"]]
     gathered = list(pool.map(_demonstrate, tasks))
     vectors, moves = [g[0] for g in gathered], [g[1] for g in gathered]
     network, accuracy = _fit(vectors, moves, config)
     rounds = [{"round": 0, "samples": int(sum(len(m) for m in moves)), "accuracy": accuracy}]
     progress(f"cloning: {rounds[0]['samples']} demonstrations of the game, accuracy {accuracy:.3f}")
     for r in range(1, config.dagger_rounds + 1):
-        tasks = [(env, DAGGER_SEED_BASE + r * len(envs) + i, network, config.sample_every)
-                 for i, env in enumerate(envs)]
+        round_seeds = seeds["dagger"][(r - 1) * len(envs):r * len(envs)]
+        tasks = [(env, seed, network, config.sample_every) for env, seed in zip(envs, round_seeds)]
         gathered = list(pool.map(_demonstrate, tasks))
         agreement = _agreement(network, gathered)
         vectors += [g[0] for g in gathered]
@@ -151,43 +191,52 @@ def _agreement(network: PolicyNetwork, gathered: list[tuple[np.ndarray, np.ndarr
 def improve(config: MovesTrainConfig, start: PolicyNetwork, pool: ProcessPoolExecutor,
             log_file: Path | None = None, progress: Callable[[str], None] = print,
             checkpoint: Checkpoint | None = None, resumed: dict | None = None) -> PolicyNetwork:
-    """Step 3 (module docstring): CMA-ES from ``start``; the search's mean, its history in the provenance. With a
-    ``checkpoint``, the search is saved after each generation; ``resumed`` (its state) continues a saved one."""
+    """Steps 3-4 (module docstring): CMA-ES from ``start``; the generation mean that scored best on the selection
+    seeds, the search's history in the provenance. With a ``checkpoint``, the search is saved after each
+    generation; ``resumed`` (its state) continues a saved one."""
     import cma
 
     interval = config.env.decision_interval_steps
     if resumed is not None and "search" in resumed:
         # the search draws its candidates with numpy's global RandomState's randn: pickled with it, that state too
-        es, history = resumed["search"], list(resumed["history"])
+        es, history, means = resumed["search"], list(resumed["history"]), list(resumed["means"])
     else:
         es = cma.CMAEvolutionStrategy(start.flat(), config.sigma, {"popsize": config.population, "seed": config.seed,
                                                                    "CMA_diagonal": True, "verbose": -9})
-        history = []
-    envs = [dataclasses.replace(config.env, penetration=p) for p in config.penetrations]
+        history, means = [], []
+    envs, split = config.envs(), seed_split(config)
+    selection = [(env, seed) for env in envs for seed in split["selection"]]
     for generation in range(len(history), config.generations):
         begin = time.monotonic()
-        seeds = [TRAINING_SEED_BASE + generation * config.episode_seeds + k for k in range(config.episode_seeds)]
+        seeds = split["training"][generation * config.episode_seeds:(generation + 1) * config.episode_seeds]
         candidates = [np.array(es.mean), *es.ask()]
         episodes = [(env, seed) for env in envs for seed in seeds]
-        results = list(pool.map(_evaluate, [(env, c, config.hidden, interval, seed) for c in candidates
-                                            for env, seed in episodes]))
+        tasks = [(env, c, config.hidden, interval, seed) for c in candidates for env, seed in episodes]
+        tasks += [(env, candidates[0], config.hidden, interval, seed) for env, seed in selection]
+        results = list(pool.map(_evaluate, tasks))
         per = [results[i * len(episodes):(i + 1) * len(episodes)] for i in range(len(candidates))]
+        selected = results[len(candidates) * len(episodes):]
         scores = np.array([np.mean([r.team_reward for r in rs]) for rs in per])
         es.tell(candidates[1:], (-scores[1:]).tolist())
         row = {"generation": generation, "seeds": " ".join(map(str, seeds)), "mean_fitness": float(scores[0]),
                "best_fitness": float(scores[1:].max()), "population_fitness": float(scores[1:].mean()),
-               "collisions": sum(r.collisions for rs in per for r in rs), "sigma": float(es.sigma),
+               "selection_fitness": float(np.mean([r.team_reward for r in selected])),
+               "collisions": sum(r.collisions for rs in [*per, selected] for r in rs), "sigma": float(es.sigma),
                "wall_s": round(time.monotonic() - begin, 1)}
         history.append(row)
-        progress(f"generation {generation + 1}/{config.generations}: mean {row['mean_fitness']:.2f}, best "
-                 f"{row['best_fitness']:.2f}, population {row['population_fitness']:.2f}, collisions "
-                 f"{row['collisions']}, {row['wall_s']:.0f} s")
+        means.append(candidates[0])
+        progress(f"generation {generation + 1}/{config.generations}: mean {row['mean_fitness']:.2f} (selection "
+                 f"{row['selection_fitness']:.2f}), best {row['best_fitness']:.2f}, population "
+                 f"{row['population_fitness']:.2f}, collisions {row['collisions']}, {row['wall_s']:.0f} s")
         if log_file is not None:
             write_history(log_file, history)
         if checkpoint is not None:
-            checkpoint.save(clone=start, search=es, history=history)
-    return PolicyNetwork.from_flat(np.array(es.mean), FEATURE_SIZE, config.hidden,
-                                   {"method": "CMA-ES (diagonal) from the clone", "history": history},
+            checkpoint.save(clone=start, search=es, history=history, means=means)
+    shipped = int(np.argmax([row["selection_fitness"] for row in history]))
+    return PolicyNetwork.from_flat(means[shipped], FEATURE_SIZE, config.hidden,
+                                   {"method": "CMA-ES (diagonal) from the clone; the generation mean that scored "
+                                              "best on the selection seeds", "history": history,
+                                    "shipped_generation": shipped, "seeds": split},
                                    actions="moves", decision_interval_steps=interval)
 
 
