@@ -20,7 +20,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
-from sumo_bridge.view_record import QUANTUM, ROW_COLUMNS, VIEW_FILE, ViewRecorder, read_view, view_every
+from sumo_bridge.view_record import (QUANTUM, ROW_COLUMNS, VIEW_FILE, ViewRecorder, as_stored, read_view,
+                                     view_every)
 
 PAGE_TEMPLATE = files("rampgame_experiments") / "view_page" / "page.html"
 VIEW_PAGE = "view.html"
@@ -46,9 +47,9 @@ def view_of_run(run_dir: Path) -> dict[str, np.ndarray]:
 
 
 def view_of_bag(bag: Path, network_file: Path | None = None) -> dict[str, np.ndarray]:
-    """The view record rebuilt from a bag recorded with ``rampgame run --bag``: its vehicle states (both
-    topics), its commands and its /scenario (the step length, the person's vehicle and the network, or
-    ``network_file``); ValueError naming what the bag lacks."""
+    """The view record rebuilt from a bag recorded with ``rampgame run --bag``, as a run's file holds it: its
+    vehicle states (both topics), its commands and its /scenario (the step length, the person's vehicle and the
+    network, or ``network_file``); ValueError naming what the bag lacks."""
     from rampgame_observers.bag import read_messages
     from rampgame_wire import protocol as p
     from rampgame_wire.conversions import commands_from
@@ -59,8 +60,11 @@ def view_of_bag(bag: Path, network_file: Path | None = None) -> dict[str, np.nda
     every = view_every(info.step_length)
     states: dict[int, dict[str, object]] = {}
     applied: dict[int, dict[str, object]] = {}
+    after: dict[int, tuple[set[str], set[str]]] = {}  # kept step k -> the CAVs at k + 1, and those a command drove
     topics = [p.TOPIC_LEGACY_STATES, p.TOPIC_CAV_STATES, p.TOPIC_COMMANDS]
     for topic, _, msg in read_messages(bag, topics):
+        if topic == p.TOPIC_CAV_STATES and msg.step % every == 1 % every:
+            after[msg.step - 1] = (set(msg.id), {v for v, c in zip(msg.id, msg.controlled) if c})
         if msg.step % every:
             continue
         if topic == p.TOPIC_COMMANDS:
@@ -86,9 +90,11 @@ def view_of_bag(bag: Path, network_file: Path | None = None) -> dict[str, np.nda
             **{name: np.concatenate([np.asarray(m.__getattribute__(name), dtype=np.float64) for m in both])
                for name in ("s", "x", "y", "heading", "speed", "length")},
             lane=np.concatenate([np.asarray(m.lane, dtype=np.int8) for m in both]))
-        commanded = applied.get(k, {})
-        recorder.observe(data, [commanded[v] for v in cavs.id if v in commanded])
-    return recorder.arrays()
+        # a command the bridge applied: it drove the CAV into step k + 1, or the CAV left the network then (a late
+        # or foreign command is in the bag too, but SUMO drove the CAV: the record's fallback)
+        commanded, (present, drove) = applied.get(k, {}), after.get(k, (set(), set()))
+        recorder.observe(data, [commanded[v] for v in cavs.id if v in commanded and (v in drove or v not in present)])
+    return as_stored(recorder.arrays())
 
 
 def _road(net_file: Path) -> dict:
@@ -100,8 +106,9 @@ def _road(net_file: Path) -> dict:
 
 
 def canonical(view: dict[str, np.ndarray]) -> dict[tuple[int, str], tuple]:
-    """Every kept (step, vehicle) of a view record with its values, and every game as (step, ego, competitor,
-    type): what two records must share to draw the same vehicles at the same times, whatever their order."""
+    """Every kept (step, vehicle) of a view record with its values (s, lane, x, y, heading, speed, role, class),
+    and every game as a key (step, ego, competitor, type): what two records must share to draw the same vehicles
+    at the same times, whatever their order."""
     ids, steps = view["vehicle_id"], view["frame_step"]
     out: dict[tuple, tuple] = {}
     for r in range(len(view["row_frame"])):

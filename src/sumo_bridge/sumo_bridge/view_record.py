@@ -110,12 +110,18 @@ class ViewRecorder:
     def write(self, path: Path) -> None:
         """Write the record to ``path`` (a compressed ``.npz``, the :data:`QUANTUM` columns as integers), whole
         or not at all."""
-        arrays = self.arrays()
-        for name, scale in QUANTUM.items():
-            arrays[name] = np.round(arrays[name] * scale).astype(np.int32)
-        tmp = path.with_name(path.name + ".tmp.npz")
-        np.savez_compressed(tmp, **arrays)
+        view, tmp = self.arrays(), path.with_name(path.name + ".tmp.npz")
+        np.savez_compressed(tmp, **{**view, **_integers(view)})
         tmp.replace(path)
+
+
+def _integers(view: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    return {name: np.round(view[name] * scale).astype(np.int32) for name, scale in QUANTUM.items()}
+
+
+def as_stored(view: dict[str, np.ndarray]) -> dict[str, np.ndarray]:
+    """A record's columns as :func:`read_view` returns them once written (the :data:`QUANTUM` columns rounded)."""
+    return {**view, **{name: kept / QUANTUM[name] for name, kept in _integers(view).items()}}
 
 
 def read_view(path: Path) -> dict[str, np.ndarray]:

@@ -10,7 +10,7 @@ import pytest
 
 from rampgame_wire.enums import ROLE_FALLBACK, GameType, Role
 from rampgame_wire.records import Command
-from sumo_bridge.view_record import (CLASS_CAV, CLASS_HUMAN, CLASS_LEGACY, QUANTUM, ViewRecorder,
+from sumo_bridge.view_record import (CLASS_CAV, CLASS_HUMAN, CLASS_LEGACY, QUANTUM, ViewRecorder, as_stored,
                                      read_view, view_every)
 
 ROAD = {"lanes": [{"id": "a_0", "kind": "mainline", "width": 3.2, "shape": [[0.0, 0.0], [100.0, 0.0]]}],
@@ -20,7 +20,7 @@ ROAD = {"lanes": [{"id": "a_0", "kind": "mainline", "width": 3.2, "shape": [[0.0
 def _step(step: int, ids: tuple[str, ...], is_cav: list[bool], s: list[float]) -> SimpleNamespace:
     n = len(ids)
     return SimpleNamespace(step=step, time=step * 0.02, ids=ids, is_cav=np.array(is_cav), s=np.array(s),
-                           lane=np.array([0, -1, 1][:n], dtype=np.int8), x=np.array(s) + 0.5, y=np.full(n, -1.6),
+                           lane=np.array([0, -1, 1][:n], dtype=np.int8), x=np.array(s) + 0.123456, y=np.full(n, -1.6),
                            heading=np.full(n, 0.1), speed=np.full(n, 12.5), length=np.array([5.0, 4.5, 6.0][:n]))
 
 
@@ -56,6 +56,8 @@ def test_kept_steps_classes_roles_and_games(tmp_path):
     again = read_view(tmp_path / "view.npz")  # positions and speeds to the cm, headings to the mrad
     assert all(np.allclose(again[k], view[k], rtol=0, atol=0.005) if k in QUANTUM else np.array_equal(again[k], view[k])
                for k in view) and json.loads(str(again["road"])) == ROAD
+    stored = as_stored(view)  # what a bag's record is compared as
+    assert all(np.array_equal(stored[k], again[k]) for k in view) and not np.array_equal(stored["row_x"], view["row_x"])
     assert list(tmp_path.iterdir()) == [tmp_path / "view.npz"]  # nothing half-written beside it
 
 
