@@ -208,5 +208,14 @@ def view_page_of(source: Path, out: Path | None = None, network_file: Path | Non
         metrics_file = source / "metrics.json"
         metrics = json.loads(metrics_file.read_text()) if metrics_file.is_file() else None
         out = out or source / VIEW_PAGE
-    write_page(out, page(view, f"rampgame: {source.name}", metrics))
+    write_page(out, page(view, _title(source, metrics), metrics))
     return out
+
+
+def _title(source: Path, metrics: dict | None) -> str:
+    """The page's title: the run's cell and strategy where its metrics say them, else the folder's name."""
+    try:
+        return (f"{source.name}: {metrics['demand_veh_per_h']:g} veh/h, {metrics['penetration']:.0%} CAVs, seed "
+                f"{metrics['seed']}, {metrics['strategy']}")
+    except (KeyError, TypeError, ValueError):
+        return f"rampgame: {source.name}"

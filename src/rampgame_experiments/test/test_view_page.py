@@ -103,3 +103,15 @@ def test_a_bag_without_the_views_topics_exits_2_naming_them(tmp_path, capsys):
 def test_an_empty_record_is_refused():
     with pytest.raises(ValueError, match="no kept step"):
         page(ViewRecorder(0.02, {"lanes": [], "junctions": []}).arrays(), "run")
+
+
+def test_the_page_is_titled_by_its_run(recorded, tmp_path):
+    run = tmp_path / "run"
+    run.mkdir()
+    recorded.write(run / "view.npz")
+    assert main(["view", str(run)]) == 0
+    assert "<title>rampgame: run</title>" in (run / "view.html").read_text()  # no metrics.json: the folder
+    (run / "metrics.json").write_text(json.dumps({"demand_veh_per_h": 3400.0, "penetration": 0.7, "seed": 2,
+                                                  "strategy": "game_theory"}))
+    assert main(["view", str(run), "--out", str(tmp_path / "titled.html")]) == 0
+    assert "<title>run: 3400 veh/h, 70% CAVs, seed 2, game_theory</title>" in (tmp_path / "titled.html").read_text()
