@@ -159,14 +159,19 @@ def test_the_graph_with_two_fleets_and_a_bag_matches_direct_mode(graph, tmp_path
     per_step = ("/clock", "/step", "/cav_states", "/legacy_states", "/radar")
     assert {topic: counts[topic] for topic in per_step} == dict.fromkeys(per_step, steps)
     # the live view's record: the graph's equals direct mode's; the bag's draws the same vehicles at the same times,
-    # and the same roles and games from the first step whose commands the recorder holds (it discovers the fleets'
-    # /cav_commands writers some steps into the run: seen from step 132 to 708 of 3,944 on this loaded machine)
+    # and the same roles and games from the step from which the recorder holds every fleet's commands (it discovers
+    # the fleets' /cav_commands writers some steps into the run: seen from step 132 to 708 of 3,944 on this loaded
+    # machine, one fleet's before the other's)
     graph_view = view_of_run(tmp_path / "ros")
     assert _equal_views(graph_view, view_of_run(tmp_path / "direct"))
     in_bag, in_run = canonical(view_of_bag(tmp_path / "bag")), canonical(graph_view)
     vehicles = [{k: v[:6] + v[7:] for k, v in view.items() if len(k) == 2} for view in (in_bag, in_run)]
     assert vehicles[0] == vehicles[1] and len(vehicles[0]) > 10000
-    first = next(msg.step for _, _, msg in read_messages(tmp_path / "bag", ["/cav_commands"]))
+    first_of_host: dict[str, int] = {}  # each fleet's first batch in the bag: its writer matched by then
+    for _, _, msg in read_messages(tmp_path / "bag", ["/cav_commands"]):
+        first_of_host.setdefault(msg.host, msg.step)
+    assert len(first_of_host) == 2
+    first = max(first_of_host.values())
     assert {k: v for k, v in in_bag.items() if k[0] >= first} == {k: v for k, v in in_run.items() if k[0] >= first}
     assert sum(len(k) == 4 and k[0] >= first for k in in_run) > 0  # games compared
 
