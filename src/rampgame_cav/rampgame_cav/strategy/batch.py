@@ -101,18 +101,18 @@ class GameTheoryBatch:
         if len(self._ids) >= self._compact_at:
             self._compact()
         owners = self._encode(cavs.vehicle_id)
-        first, counts = np.asarray(radar.first, dtype=np.int64), np.asarray(radar.count, dtype=np.int64)
+        first, counts = _column(radar.first, np.int64), _column(radar.count, np.int64)
         track = self._encode(radar.track_id)
-        lane, distance, range_rate, length = (np.asarray(values, dtype=np.float64) for values in (
+        lane, distance, range_rate, length = (_column(values, np.float64) for values in (
             radar.lane, radar.distance, radar.range_rate, radar.length))
         self.memory, c_track, c_lane, c_distance, c_range_rate, c_length, coasted_from = update_tracks(
             step, owners, first, counts, track, lane, distance, range_rate, length, self.memory, self._rank,
             cfg.track_coast_steps, geometry.step_length)
-        ego_s, ego_speed = np.asarray(cavs.s, dtype=np.float64), np.asarray(cavs.speed, dtype=np.float64)
-        ego_lane = np.asarray(cavs.lane, dtype=np.int64)
+        ego_s, ego_speed = _column(cavs.s, np.float64), _column(cavs.speed, np.float64)
+        ego_lane = _column(cavs.lane, np.int64)
         acceleration, in_conflict, unmerged, mainline_right, merging = follow_and_screen(
             self._params, geometry.merge_zone_length, ego_lane, ego_s, ego_speed,
-            np.asarray(cavs.length, dtype=np.float64), first, counts, lane, distance, range_rate, length,
+            _column(cavs.length, np.float64), first, counts, lane, distance, range_rate, length,
             coasted_from, c_lane, c_distance, c_range_rate, c_length)
         # where merging games are played (an unmerged ramp CAV, a mainline right-lane CAV), only a CAV with a
         # competitor in conflict (Eq. 2) among its tracks or an invitation (below) has a non-empty conflict list;
@@ -172,3 +172,9 @@ class GameTheoryBatch:
 
 def _invited(v2v: tuple[V2VMessage, ...]) -> bool:
     return any(m.kind == V2VKind.INVITATION for m in v2v)
+
+
+def _column(values, dtype) -> np.ndarray:
+    """A column as the kernels take it: of ``dtype`` and writable (a read-only column, as the wire decodes them,
+    is another numba type: its first call would compile a second signature inside a run's first steps)."""
+    return np.require(values, dtype=dtype, requirements="W")
