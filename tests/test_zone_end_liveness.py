@@ -6,9 +6,10 @@ import pytest
 
 from rampgame_run.direct import DirectAgents, run_direct
 from rampgame_run.run_config import RunConfig
-from rampgame_cav.strategy import StrategyConfig
+from rampgame_cav.strategy import StrategyConfig, conflict
 from rampgame_fuel import FuelModel
 from sumo_bridge.scenario_run import ScenarioRun
+from sumo_bridge import metrics
 from sumo_bridge.metrics import MetricsCollector
 
 
@@ -32,3 +33,7 @@ def _longest_cav_wait(tmp_path, liveness: bool) -> float:
 def test_the_traced_cav_no_longer_stands_at_the_end_of_the_zone(tmp_path):
     assert _longest_cav_wait(tmp_path, liveness=False) > 40.0  # the traced case: it stood there 53.1 s
     assert _longest_cav_wait(tmp_path, liveness=True) < 10.0
+
+
+def test_the_moves_takeover_and_the_bridges_zone_end_wait_share_one_reach():
+    assert conflict.ZONE_END_REACH == metrics.ZONE_END_REACH

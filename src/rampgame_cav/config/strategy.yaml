@@ -32,5 +32,6 @@
       comfortable_decel: 3.0
       zone_end_liveness: true
       zone_end_standoff: true
+      zone_end_takeover: true
       identification_timeout_steps: 5
       cooperative_info_max_age_steps: 10

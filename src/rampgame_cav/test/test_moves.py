@@ -2,6 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
+import random
+
 import pytest
 
 from rampgame_cav.sandbox import Vehicle, World
@@ -54,7 +57,8 @@ def test_a_ramp_cav_merges_only_when_it_asks_and_otherwise_stops_before_the_zone
         return World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -20.0, 15.0, True,
                               strategy=MovesStrategy(config, choose=_always(move)))], geometry=ONE_LANE)
 
-    merging, following = alone(Move.MERGE), alone(Move.FOLLOW, StrategyConfig(zone_end_standoff=False))
+    merging = alone(Move.MERGE)
+    following = alone(Move.FOLLOW, StrategyConfig(zone_end_standoff=False, zone_end_takeover=False))
     merging.run(12.0)
     following.run(20.0)
     ramp = merging.by_id("ramp.1")
@@ -72,7 +76,8 @@ def test_a_ramp_cav_halting_at_the_zone_end_makes_the_games_decision_until_it_me
     observation repeats; the game's decision there merges it into the empty lane at once."""
     def alone(standoff: bool) -> World:
         return World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, -20.0, 15.0, True, strategy=MovesStrategy(
-            StrategyConfig(zone_end_standoff=standoff), choose=_always(Move.FOLLOW)))], geometry=ONE_LANE)
+            StrategyConfig(zone_end_standoff=standoff, zone_end_takeover=False), choose=_always(Move.FOLLOW)))],
+            geometry=ONE_LANE)
 
     decided, held = alone(True), alone(False)
     decided.run(20.0)
@@ -124,9 +129,91 @@ def test_a_lane_0_cav_beside_a_ramp_cav_halting_at_the_zone_end_makes_the_games_
                       Vehicle("main.1", Origin.MAINLINE, 0, 78.0, 6.0, True, strategy=strategy)], geometry=ONE_LANE)
 
     game, decided = world(), world(MovesStrategy(choose=_always(Move.YIELD)))
-    held = world(MovesStrategy(StrategyConfig(zone_end_standoff=False), choose=_always(Move.YIELD)))
+    held = world(MovesStrategy(StrategyConfig(zone_end_standoff=False, zone_end_takeover=False),
+                               choose=_always(Move.YIELD)))
     for w in (game, decided, held):
         w.run(10.0)
     assert held.by_id("main.1").s < 87.0 and held.by_id("ramp.1").lane == LANE_RAMP
     for w in (game, decided):
         assert w.by_id("main.1").s > 100.0 and w.by_id("ramp.1").lane == 0
+
+
+def _behind_a_waiting_human(strategy=None) -> World:
+    """A ramp CAV arriving at 10 m/s behind a human that waits at the very end of the acceleration lane (and never
+    merges), beside a lane 0 that stands for 10 s and then drives off, its vehicles 1.5 s apart."""
+    zone = ONE_LANE.merge_zone_length
+
+    def drives_off(start: float):
+        return lambda t: 0.0 if t < start else min(5.0, 0.5 * (t - start))
+
+    vehicles = [Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, 20.0, 10.0, True, strategy=strategy),
+                Vehicle("ramp.0", Origin.RAMP, LANE_RAMP, zone - 0.1, 0.0, False, speed_profile=lambda t: 0.0)]
+    vehicles += [Vehicle(f"main.{k}", Origin.MAINLINE, 0, zone + 20.0 - 7.5 * k, 0.0, False,
+                         speed_profile=drives_off(10.0 + 1.5 * k)) for k in range(8)]
+    return World(vehicles, geometry=ONE_LANE)
+
+
+def _halt_and_merge(world: World, seconds: float = 120.0) -> tuple[float | None, float | None]:
+    """When the ramp CAV first halts in the merging zone and when it merges (s; None: not within ``seconds``)."""
+    halted = None
+    for _ in range(round(seconds / ONE_LANE.step_length)):
+        world.advance()
+        ramp = world.by_id("ramp.1")
+        if ramp.lane != LANE_RAMP:
+            return halted, world.step * ONE_LANE.step_length
+        if halted is None and ramp.speed < 0.1 and ramp.s >= 0.0:
+            halted = world.step * ONE_LANE.step_length
+    return halted, None
+
+
+def _random_moves(seed: int):
+    rng = random.Random(seed)
+    return lambda perception: Move(rng.randrange(len(Move)))
+
+
+def _alternating(*moves: Move):
+    cycle = itertools.cycle(moves)
+    return lambda perception: next(cycle)
+
+
+@pytest.mark.parametrize("choose", [_always(move) for move in Move] + [
+    _alternating(Move.LEAD, Move.YIELD), _alternating(Move.FOLLOW, Move.MERGE), _random_moves(1), _random_moves(2)])
+def test_a_cav_halted_near_the_zone_end_merges_within_the_bound_whatever_the_policy_chooses(choose):
+    """The takeover (algorithm.md #23): halted behind the waiting human, 10 m short of the end, the CAV makes the
+    game's decisions until it merges, into the gap behind lane 0's last vehicle, when the game itself does (or
+    earlier: ``YIELD`` merges before the queue)."""
+    _, game_merge = _halt_and_merge(_behind_a_waiting_human())
+    halted, merged = _halt_and_merge(_behind_a_waiting_human(MovesStrategy(choose=choose)))
+    assert game_merge is not None and merged is not None
+    assert merged - (halted if halted is not None else 0.0) <= 30.0  # the issue's bound on a CAV's zone-end wait
+    assert merged <= game_merge + 1.0
+
+
+@pytest.mark.parametrize("move", [Move.FOLLOW, Move.MOVE_LEFT])
+def test_without_the_takeover_a_cav_halted_behind_a_waiting_human_waits_as_long_as_it(move):
+    world = _behind_a_waiting_human(MovesStrategy(StrategyConfig(zone_end_takeover=False), choose=_always(move)))
+    halted, merged = _halt_and_merge(world)
+    assert halted is not None and merged is None
+    # it stands one queue place behind the human: beyond the stand-off's reach, within the takeover's
+    config, zone, ramp = StrategyConfig(), ONE_LANE.merge_zone_length, world.by_id("ramp.1")
+    assert zone - 10.0 - config.min_gap - ramp.length <= ramp.s < zone - config.zone_end_margin - config.min_gap
+
+
+@pytest.mark.parametrize("speed", [0.0, 6.0])
+def test_a_lane_0_cav_beside_a_ramp_cav_halted_short_of_the_stand_off_makes_the_games_decision(speed):
+    """The takeover's other side (algorithm.md #23): a game CAV halted at 81 m, one place short of the stand-off's
+    reach, and a lane-0 moves CAV 3.3 m behind its front that would ``YIELD`` to it (congested 70 %, seed 6:
+    ``ramp.58`` beside ``ramp.53`` for 23 s). Without the rule each waits for the other; with it the lane-0 CAV
+    makes the game's decision by the ramp CAV's V2V state, the pair's cooperative game sends it ahead, and the
+    ramp CAV merges behind it."""
+    def world(config: StrategyConfig) -> World:
+        return World([Vehicle("ramp.1", Origin.RAMP, LANE_RAMP, 81.0, 0.0, True),
+                      Vehicle("main.1", Origin.MAINLINE, 0, 81.0 - 3.3, speed, True,
+                              strategy=MovesStrategy(config, choose=_always(Move.YIELD)))], geometry=ONE_LANE)
+
+    decided, held = world(StrategyConfig()), world(StrategyConfig(zone_end_takeover=False))
+    for w in (decided, held):
+        w.run(15.0)
+    assert held.by_id("main.1").s < 82.0 and held.by_id("ramp.1").lane == LANE_RAMP
+    assert decided.by_id("main.1").s > 150.0 and decided.by_id("ramp.1").lane == 0
+    assert decided.min_gap_same_lane() > 0.0

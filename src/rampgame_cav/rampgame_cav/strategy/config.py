@@ -64,6 +64,8 @@ class StrategyConfig:
     #                                      falls in behind it pulling away, not behind a standstill (algorithm.md #21)
     zone_end_standoff: bool = True       # moves strategy: a stand-off at the end of the zone is decided by the
     #                                      game, not the policy's move (algorithm.md #22)
+    zone_end_takeover: bool = True       # moves strategy: a ramp CAV halted near the end of the zone makes the
+    #                                      game's decisions from then on until it merges (algorithm.md #23)
     # V2V (player identification and the cooperative game)
     identification_timeout_steps: int = 5  # silence for this many steps after an invitation: legacy
     cooperative_info_max_age_steps: int = 10  # shared costs older than this are not used

@@ -17,6 +17,9 @@ from rampgame_cav.strategy.model import Detection, EgoState, Geometry
 from rampgame_wire.enums import LANE_RAMP
 
 HALTING_SPEED = 0.1  # m/s: below it a vehicle halts (SUMO's threshold in its queue and summary outputs)
+# m: an unmerged ramp vehicle this close to the end of the zone is at its end (the bridge's zone-end wait counts the
+# same reach, sumo_bridge.metrics.ZONE_END_REACH: a test holds them equal)
+ZONE_END_REACH = 10.0
 
 if TYPE_CHECKING:
     import numpy as np
@@ -68,6 +71,13 @@ def stands_at_zone_end(config: StrategyConfig, lane: int, s: float, speed: float
     point ``zone_end_margin`` short of the end of the merging zone (the first of a queue there, not the next)."""
     return is_unmerged_ramp(lane, s, geometry) and speed < HALTING_SPEED \
         and s >= geometry.merge_zone_length - config.zone_end_margin - config.min_gap
+
+
+def halts_near_zone_end(lane: int, s: float, speed: float, geometry: Geometry, reach: float = ZONE_END_REACH) -> bool:
+    """An unmerged ramp vehicle halting with its front within ``reach`` of the end of the merging zone (by default
+    ``ZONE_END_REACH``: what the bridge counts as a zone-end wait)."""
+    return is_unmerged_ramp(lane, s, geometry) and speed < HALTING_SPEED \
+        and s >= geometry.merge_zone_length - reach
 
 
 def is_mainline_right(lane: int, s: float, geometry: Geometry) -> bool:

@@ -22,6 +22,14 @@ competitor by its fresh V2V state, standing at the end of the zone unmerged
 deterministic policy repeats its move, and a move the game would not make (leading a queue that does not open)
 holds the ramp for as long as the queue stands (docs/algorithm.md #22).
 
+The zone end's liveness is the game's by construction (``zone_end_takeover``, default on): from the step an unmerged
+ramp CAV halts near the end of the zone until it has merged, it makes the game's own decisions with their liveness
+rules, whatever the policy chooses, also once it moves again; so does a CAV while a CAV competitor halts there by
+the state it shared, and both play the game's cooperative game (docs/algorithm.md #23). Near: its front within
+``ZONE_END_REACH`` of the end (where the bridge counts a zone-end wait) plus one place of a standing queue
+(``min_gap`` and its length), so that a CAV halted behind a vehicle waiting at the very end is covered too
+(:func:`~rampgame_cav.strategy.conflict.halts_near_zone_end`).
+
 The V2V exchange is the game's: an invitation to every competitor not identified as legacy (module 3), with the
 ego's costs for the pair it plays, its state only for the others, and the answers to invitations. The move is the
 policy's choice every ``interval_steps`` steps and held in between (``choose``: a perception to a move).
@@ -37,7 +45,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from rampgame_cav.strategy.config import StrategyConfig
-from rampgame_cav.strategy.conflict import is_unmerged_ramp, stands_at_zone_end
+from rampgame_cav.strategy.conflict import (ZONE_END_REACH, halts_near_zone_end, is_unmerged_ramp,
+                                            stands_at_zone_end)
 from rampgame_cav.strategy.consensus import clamp_acceleration
 from rampgame_cav.strategy.game_theory import Competitor, responses_to_invitations
 from rampgame_cav.strategy.model import Decision, EgoState, Geometry, Move, Observation, OutgoingV2V, check_count
@@ -80,6 +89,7 @@ class MovesStrategy(PolicyStrategy):
         check_count("interval_steps", interval_steps)
         self.choose, self.interval_steps = choose, interval_steps
         self._move: tuple[Move, int] | None = None  # the move held and the step it was chosen at
+        self._taken_over = False  # halted near the end of the zone and not merged since: the game decides
 
     def decide(self, observation: Observation) -> Decision:
         """Perceive; at a decision step ask ``choose`` for the move, else hold the last one; make it."""
@@ -99,7 +109,7 @@ class MovesStrategy(PolicyStrategy):
         cfg, observation, tracks = self.config, perception.observation, perception.tracks
         ego, geometry, step = observation.ego, observation.geometry, observation.step
         competitors = self.competitors(ego, tracks, observation.v2v, geometry)
-        if cfg.zone_end_standoff and self.in_zone_end_standoff(ego, competitors, step, geometry):
+        if self.game_decides(ego, competitors, step, geometry):
             return self.decide_observed(observation, tracks)
         nearest = min(competitors, key=lambda c: abs(c.s - ego.s), default=None)
         acceleration, role, games, costs = perception.follow_bound, Role.FREE, (), {}
@@ -135,6 +145,22 @@ class MovesStrategy(PolicyStrategy):
         return Decision(clamp_acceleration(cfg, acceleration), target_lane, role, tuple(outgoing), games,
                         signal_lane)
 
+    def game_decides(self, ego: EgoState, competitors: list[Competitor], step: int, geometry: Geometry) -> bool:
+        """Whether this step is the game's to decide, not the move's: the ego halted near the end of the zone and
+        has not merged since, or a CAV competitor halts there by the fresh state it shared (``zone_end_takeover``);
+        a stand-off at the end of the zone (``zone_end_standoff``). Called once a step: it keeps the takeover's
+        state."""
+        cfg = self.config
+        if cfg.zone_end_takeover:
+            def halts_near(lane: int, s: float, speed: float, length: float) -> bool:
+                return halts_near_zone_end(lane, s, speed, geometry, ZONE_END_REACH + cfg.min_gap + length)
+
+            self._taken_over = is_unmerged_ramp(ego.lane, ego.s, geometry) and (
+                self._taken_over or halts_near(ego.lane, ego.s, ego.speed, ego.length))
+            if self._taken_over or self._a_competitor_shares(competitors, step, halts_near):
+                return True
+        return cfg.zone_end_standoff and self.in_zone_end_standoff(ego, competitors, step, geometry)
+
     def in_zone_end_standoff(self, ego: EgoState, competitors: list[Competitor], step: int,
                              geometry: Geometry) -> bool:
         """Whether the ego, or a competitor by the fresh state it shared over V2V, stands at the end of the zone
@@ -142,8 +168,14 @@ class MovesStrategy(PolicyStrategy):
         cfg = self.config
         if stands_at_zone_end(cfg, ego.lane, ego.s, ego.speed, geometry):
             return True
+        return self._a_competitor_shares(
+            competitors, step, lambda lane, s, speed, length: stands_at_zone_end(cfg, lane, s, speed, geometry))
+
+    def _a_competitor_shares(self, competitors: list[Competitor], step: int,
+                             state_holds: Callable[[int, float, float, float], bool]) -> bool:
+        """Whether a competitor's fresh V2V state (lane, s, speed, length) satisfies ``state_holds``."""
         for competitor in competitors:
             shared = self._fresh_state(competitor.track_id, step)
-            if shared is not None and stands_at_zone_end(cfg, shared.lane, shared.s, shared.speed, geometry):
+            if shared is not None and state_holds(shared.lane, shared.s, shared.speed, shared.length):
                 return True
         return False
