@@ -152,6 +152,15 @@ def test_a_grid_per_variant_with_the_overrides_in_results_and_report(tmp_path):
     assert "Parameters overridden (variant 0, Tables 4-5): v2v.delay_steps=2." in report
     assert "## Variants" in report and "| 1 | 1400 | 100% | 1 |" in report
     assert "vehicles.max_speed=15.0, strategy.desired_speed=15.0, v2v.delay_steps=2 |" in report
+    # each variant's ramp gains against its own 0 % row, its collisions and its longest CAV zone-end wait
+    line = next(ln for ln in report.splitlines() if ln.startswith("| 1 | 1400 | 100% | 1 |")).split(" | ")
+    gain = 100.0 * (speed[("1", "1.0")] / speed[("1", "0.0")] - 1.0)
+    waited = {r["variant"]: float(r["cav_max_zone_end_wait_s"]) for r in rows if r["penetration"] == "1.0"}
+    assert line[12] == f"{gain:+.1f}" and line[14:16] == ["0", f"{waited['1']:.1f}"]
+    assert next(ln for ln in report.splitlines() if ln.startswith("| 1 | 1400 | 0% | 1 |")).split(" | ")[12:16] == \
+        ["–", "–", "0", "–"]
+    entry_wait = {(r["variant"], r["penetration"]): float(r["ramp_entry_wait_s"]) for r in rows}
+    assert line[6] == f"{entry_wait[('1', '1.0')]:.1f}" and all(w >= 0.0 for w in entry_wait.values())
 
 
 def test_a_sweep_says_how_long_it_will_take_before_it_starts(tmp_path):

@@ -154,24 +154,48 @@ def _variants(out: Path) -> list[dict]:
     return load_variants(path) if path.exists() else []
 
 
+VARIANT_COLUMNS = (("ramp_avg_speed_mps", 2), ("ramp_avg_speed_with_entry_wait_mps", 2), ("ramp_entry_wait_s", 1),
+                   ("mainline_avg_speed_mps", 2), ("mainline_avg_speed_with_entry_wait_mps", 2),
+                   ("mainline_entry_wait_s", 1), ("ramp_fuel_g_per_mile", 1), ("mainline_fuel_g_per_mile", 1))
+
+
 def _variant_table(rows: list[dict], variants: list[dict], demands: list[float]) -> list[str]:
-    """Every variant's overrides and its speeds and fuel per cell (the first strategy; mean ± 95 % CI)."""
-    lines = ["", "## Variants", "", "| variant | demand | CAVs | runs | ramp speed m/s | mainline speed m/s | "
-             "ramp fuel g/mile | mainline fuel g/mile | parameters |", "|---|---|---|---|---|---|---|---|---|"]
+    """Every variant's overrides and, per cell, its speeds (the paper's measure and with the entry wait counted) and
+    fuel (the first strategy; mean ± 95 % CI), the ramp gains against the variant's own baseline (means), its
+    collisions and its longest CAV zone-end wait over the runs."""
+    lines = ["", "## Variants", "", "Ramp gains against the same variant's 0 % row (means over its runs), in the "
+             "paper's measure and with each vehicle's entry wait counted in its time; collisions summed and the "
+             "longest CAV zone-end wait over the cell's runs.", "",
+             "| variant | demand | CAVs | runs | ramp speed m/s | ramp, entry wait counted | ramp entry wait s | "
+             "mainline speed m/s | mainline, entry wait counted | mainline entry wait s | ramp fuel g/mile | "
+             "mainline fuel g/mile | ramp gain % | ramp gain %, wait counted | collisions | CAV zone-end wait s | "
+             "parameters |", "|" + "---|" * 17]
     first = strategies_of(rows)[:1] or [""]
     for index, variant in enumerate(variants):
         for demand in demands:
+            baseline = [r for r in cell_runs(rows, demand, 0.0, "") if r["variant"] == index]
             for penetration in sorted({r["penetration"] for r in rows}):
                 runs = [r for r in cell_runs(rows, demand, penetration, first[0] if penetration > 0 else "")
                         if r["variant"] == index]
                 if not runs:
                     continue
-                cells = [_fmt(*mean_ci([r[c] for r in runs]), digits)
-                         for c, digits in (("ramp_avg_speed_mps", 2), ("mainline_avg_speed_mps", 2),
-                                           ("ramp_fuel_g_per_mile", 1), ("mainline_fuel_g_per_mile", 1))]
+                cells = [_fmt(*mean_ci([r[c] for r in runs]), digits) for c, digits in VARIANT_COLUMNS]
+                gains = [_gain(runs, baseline, column) if penetration > 0 else "–"
+                         for column in ("ramp_avg_speed_mps", "ramp_avg_speed_with_entry_wait_mps")]
+                collisions = int(sum(r["collisions"] for r in runs))
+                wait = _number(max(r["cav_max_zone_end_wait_s"] for r in runs), ".1f") if penetration > 0 else "–"
                 lines.append(f"| {index} | {demand:g} | {penetration:.0%} | {len(runs)} | {' | '.join(cells)} | "
+                             f"{' | '.join(gains)} | {collisions} | {wait} | "
                              f"{describe(variant)} |")
     return lines + [""]
+
+
+def _gain(runs: list[dict], baseline: list[dict], column: str) -> str:
+    """The runs' mean of ``column`` against the baseline's, in % (n/a without a baseline)."""
+    if not baseline:
+        return "n/a"
+    base = sum(r[column] for r in baseline) / len(baseline)
+    return f"{100.0 * (sum(r[column] for r in runs) / len(runs) / base - 1.0):+.1f}"
 
 
 def _comparison(rows: list[dict], strategies: list[str], demands: list[float]) -> list[str]:

@@ -11,8 +11,8 @@ from pathlib import Path
 
 CSV_COLUMNS = [
     "demand", "penetration", "seed", "strategy", "status", "ramp_avg_speed_mps", "mainline_avg_speed_mps",
-    "ramp_avg_speed_with_entry_wait_mps", "mainline_avg_speed_with_entry_wait_mps",
-    "ramp_fuel_g_per_mile", "mainline_fuel_g_per_mile", "ramp_fuel_g_per_mile_hbefa",
+    "ramp_avg_speed_with_entry_wait_mps", "mainline_avg_speed_with_entry_wait_mps", "ramp_entry_wait_s",
+    "mainline_entry_wait_s", "ramp_fuel_g_per_mile", "mainline_fuel_g_per_mile", "ramp_fuel_g_per_mile_hbefa",
     "mainline_fuel_g_per_mile_hbefa", "ramp_travel_time_s", "mainline_travel_time_s",
     "ramp_tripinfo_avg_speed_mps", "mainline_tripinfo_avg_speed_mps", "ramp_stops_per_vehicle",
     "mainline_stops_per_vehicle", "merged", "merged_within_zone", "min_ttc_s", "collisions", "cav_collisions",
@@ -48,6 +48,8 @@ def row_of(metrics: dict, identity: dict, folder: Path) -> dict:
         # runs recorded before the entry wait was kept have none (an empty cell, not a made-up number)
         "ramp_avg_speed_with_entry_wait_mps": r.get("avg_speed_with_entry_wait_mps", math.nan),
         "mainline_avg_speed_with_entry_wait_mps": m.get("avg_speed_with_entry_wait_mps", math.nan),
+        "ramp_entry_wait_s": r.get("depart_delay_s", math.nan),  # the mean insertion delay (SUMO's tripinfo)
+        "mainline_entry_wait_s": m.get("depart_delay_s", math.nan),
         "ramp_fuel_g_per_mile": r["fuel_g_per_mile"], "mainline_fuel_g_per_mile": m["fuel_g_per_mile"],
         "ramp_fuel_g_per_mile_hbefa": r["fuel_g_per_mile_hbefa"],
         "mainline_fuel_g_per_mile_hbefa": m["fuel_g_per_mile_hbefa"],
