@@ -86,6 +86,9 @@ class DirectAgents:
         """Every active CAV's command for ``data.step`` and the V2V they declare."""
         for vehicle_id in data.left:
             self.host.forget(vehicle_id)
+        if not data.active_cavs:  # no CAV to decide, none to deliver to: the mailbox only forgets the past
+            self.channel.mailbox.forget_before(data.step)
+            return [], []
         cavs, radar, inbox = self.channel.inputs(data)
         return self.channel.outputs(data.step, self.host.step(data.step, cavs, radar, inbox))
 

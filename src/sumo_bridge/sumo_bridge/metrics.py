@@ -29,6 +29,7 @@ from rampgame_wire.records import StepData
 from rampgame_fuel import METERS_PER_MILE, FuelModel
 
 CLASSES = {Origin.MAINLINE: "mainline", Origin.RAMP: "ramp"}
+_CLASS_CODES = tuple((int(o), name) for o, name in CLASSES.items())  # plain integers: numpy compares them faster
 STOP_SPEED = 0.1  # m/s
 TTC_LOW = 1.5     # s, counted as a low-TTC vehicle-step
 COLLECTED_FILE = "collected_metrics.json"
@@ -235,6 +236,8 @@ class MetricsCollector:
         dt = self.step_length
         if step % self._per_second == 0:
             self._finish_second()
+        if not ids:  # an empty road adds nothing: its sums would gain 0.0, its TTC none
+            return
         codes = self._encode(ids)
         origin_a, lane_a = np.asarray(origin, dtype=np.int64), np.asarray(lane, dtype=np.int64)
         s_a, speed_a = np.asarray(s, dtype=np.float64), np.asarray(speed, dtype=np.float64)
@@ -245,7 +248,7 @@ class MetricsCollector:
             state.merged, state.merge_s, state.waiting_since, self._max_waits)
         for i in np.flatnonzero(first_in_second).tolist():
             self._positions.setdefault(ids[i], array("d")).extend((step * dt, float(s_a[i]), int(lane_a[i])))
-        for o, name in CLASSES.items():
+        for o, name in _CLASS_CODES:
             speeds = speed_a[origin_a == o]
             totals = self._totals[name]
             totals.distance.add(math.fsum(speeds.tolist()) * dt)

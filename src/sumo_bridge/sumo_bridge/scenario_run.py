@@ -14,6 +14,7 @@ import dataclasses
 import logging
 import math
 from dataclasses import dataclass, field
+from itertools import chain
 from pathlib import Path
 
 import numpy as np
@@ -359,6 +360,8 @@ class ScenarioRun:
 
     def _count_emergency_brakes(self) -> None:
         data = self.current
+        if not data.ids and not self._braking_hard:
+            return  # an empty road: no onsets, nobody braking
         limit = -self.scenario.vehicles.decel - EMERGENCY_MARGIN
         braking = {data.ids[i] for i in np.flatnonzero(data.acceleration < limit)}
         onsets = braking - self._braking_hard
@@ -383,15 +386,16 @@ class ScenarioRun:
         n = len(ids)
         cav_ids, controlled_ids, origin_of = self._cav_ids, self._controlled, self._origin
         lanes, offset = self.frame.lane_tables, self.frame.edge_offset
-        # one pass over the samples into one float table, then a column per field (lane and s: MergeFrame's)
-        table = np.array([(origin_of.get(v, 0), lanes[p.edge][p.lane_index], offset[p.edge] + p.lane_position,
-                           p.speed, p.acceleration, p.length, p.x, p.y, math.radians(90.0 - p.angle), v in cav_ids,
-                           v in controlled_ids)
-                          for v, p in samples.items()], dtype=np.float64).reshape(n, 11)
-        origin, lane = table[:, 0].astype(np.uint8), table[:, 1].astype(np.int8)
-        s, speed, accel, length = table[:, 2].copy(), table[:, 3].copy(), table[:, 4].copy(), table[:, 5].copy()
-        x, y, heading = table[:, 6].copy(), table[:, 7].copy(), table[:, 8].copy()
-        is_cav, controlled = table[:, 9] != 0, table[:, 10] != 0
+        # one pass over the samples into one float table, then a column per field (lane and s: MergeFrame's); read
+        # from a flat iterator (numpy converting a list of tuples costs twice as much)
+        table = np.fromiter(chain.from_iterable(
+            (origin_of.get(v, 0), lanes[p.edge][p.lane_index], offset[p.edge] + p.lane_position, p.speed,
+             p.acceleration, p.length, p.x, p.y, math.radians(90.0 - p.angle), v in cav_ids, v in controlled_ids)
+            for v, p in samples.items()), dtype=np.float64, count=11 * n).reshape(n, 11)
+        columns = table.T.copy()  # one copy: each field a contiguous row of it
+        origin, lane = columns[0].astype(np.uint8), columns[1].astype(np.int8)
+        s, speed, accel, length, x, y, heading = columns[2:9]
+        is_cav, controlled = columns[9] != 0, columns[10] != 0
         active = tuple(v for v in ids if v in cavs_present)
         cav_index = np.flatnonzero(is_cav)
         radar = self.radar.scan(s, lane, speed, cav_index)
