@@ -236,7 +236,7 @@ class MetricsCollector:
         dt = self.step_length
         if step % self._per_second == 0:
             self._finish_second()
-        if not ids:  # an empty road adds nothing: its sums would gain 0.0, its TTC none
+        if len(ids) == 0:  # an empty road adds nothing: its sums would gain 0.0, its TTC none
             return
         codes = self._encode(ids)
         origin_a, lane_a = np.asarray(origin, dtype=np.int64), np.asarray(lane, dtype=np.int64)
