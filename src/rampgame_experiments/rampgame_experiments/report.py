@@ -10,7 +10,7 @@ import os
 from pathlib import Path
 
 from rampgame_experiments.cells import COMPARED, cell_runs, cell_values, mean_ci, of_strategy, strategies_of
-from rampgame_experiments.fidelity import MIN_SEEDS, fidelity_figures, fidelity_table
+from rampgame_experiments.fidelity import MIN_SEEDS, change, fidelity_figures, fidelity_table
 from rampgame_experiments.live_view import VIEW_PAGE, view_page_of
 from rampgame_experiments.overrides import describe, load_variants
 from rampgame_experiments.paper import LEVELS, PAPER_FUEL, PAPER_SPEED, PENETRATIONS
@@ -194,8 +194,8 @@ def _gain(runs: list[dict], baseline: list[dict], column: str) -> str:
     """The runs' mean of ``column`` against the baseline's, in % (n/a without a baseline)."""
     if not baseline:
         return "n/a"
-    base = sum(r[column] for r in baseline) / len(baseline)
-    return f"{100.0 * (sum(r[column] for r in runs) / len(runs) / base - 1.0):+.1f}"
+    mean = sum(r[column] for r in runs) / len(runs)
+    return f"{change(mean, sum(r[column] for r in baseline) / len(baseline), 'higher'):+.1f}"
 
 
 def _comparison(rows: list[dict], strategies: list[str], demands: list[float]) -> list[str]:
