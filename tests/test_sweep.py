@@ -10,6 +10,7 @@ import time
 
 from conftest import REPO
 
+from rampgame_run.results import read_wall_time
 from rampgame_run.run_config import RunConfig
 from rampgame_experiments.sweep import SweepSpec
 
@@ -40,9 +41,16 @@ def test_small_grid_report_and_skip(tmp_path):
         assert (out / png).stat().st_size > 10_000
     logs = sorted(out.glob("runs/*/run.log"))
     stamps = [p.stat().st_mtime_ns for p in logs]
+    seconds, ran = (out / "sweep_wall_time_s.txt").read_text().split()
+    assert ran == "4" and float(seconds) > 0
+    own = sum(float(r["wall_time_s"]) for r in rows)
+    assert f"Sweep wall time: {float(seconds):.1f} s for the 4 run(s) its last invocation ran, of 4; the runs' own " \
+        f"wall times sum to {own:.0f} s." in report
     again = _sweep(*args)
     assert again.returncode == 0
     assert [p.stat().st_mtime_ns for p in logs] == stamps, "finished runs were run again"
+    # collecting finished runs keeps the wall time of the invocation that ran them
+    assert (out / "sweep_wall_time_s.txt").read_text().split() == [seconds, ran]
 
 
 def test_a_crashing_scenario_is_reported_and_the_sweep_goes_on(tmp_path):
@@ -161,6 +169,15 @@ def test_a_grid_per_variant_with_the_overrides_in_results_and_report(tmp_path):
         ["–", "–", "0", "–"]
     entry_wait = {(r["variant"], r["penetration"]): float(r["ramp_entry_wait_s"]) for r in rows}
     assert line[6] == f"{entry_wait[('1', '1.0')]:.1f}" and all(w >= 0.0 for w in entry_wait.values())
+
+
+def test_the_wall_time_file_in_both_forms(tmp_path):
+    path = tmp_path / "sweep_wall_time_s.txt"
+    assert read_wall_time(path) is None
+    path.write_text("2430.2\n")  # before issue 50: the seconds alone
+    assert read_wall_time(path) == (2430.2, None)
+    path.write_text("812.5 28\n")
+    assert read_wall_time(path) == (812.5, 28)
 
 
 def test_a_sweep_says_how_long_it_will_take_before_it_starts(tmp_path):

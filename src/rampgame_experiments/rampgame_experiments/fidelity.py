@@ -123,6 +123,32 @@ def fidelity_table(rows: list[dict]) -> list[str]:
     return lines
 
 
+def _name(entry: dict) -> str:
+    """A number of the paper by what it measures: "ramp speed", "mainline fuel reduction", ..."""
+    quantity = "speed" if entry["table"] == "Table 4" else "fuel"
+    suffix = "" if entry["measure"] == "value" else (" improvement" if quantity == "speed" else " reduction")
+    return f"{entry['cls']} {quantity}{suffix}"
+
+
+def fidelity_cell_lines(rows: list[dict]) -> list[str]:
+    """One line per cell (demand, CAV share): how many of the paper's numbers of that cell lie within the
+    platform's 2.5-97.5 % range of single runs, and each one outside with the paper's percentile; then the
+    count over all cells."""
+    entries = fidelity_rows(rows)
+    cells = sorted({(e["demand"], e["penetration"]) for e in entries}, key=lambda c: (-c[0], c[1]))
+    lines = []
+    for demand, penetration in cells:
+        of_cell = [e for e in entries if (e["demand"], e["penetration"]) == (demand, penetration)]
+        outside = [f"{_name(e)} (percentile {e['spread'].percentile:.0f})" for e in of_cell
+                   if not e["spread"].paper_inside]
+        inside = len(of_cell) - len(outside)
+        lines.append(f"- **{LEVELS.get(demand, demand)}, {penetration:.0%}**: {inside} of {len(of_cell)} inside"
+                     + (f"; outside: {', '.join(outside)}" if outside else ""))
+    inside = sum(e["spread"].paper_inside for e in entries)
+    lines.append(f"- **All cells**: {inside} of {len(entries)} of the paper's numbers inside the range of single runs")
+    return lines
+
+
 def fidelity_figures(rows: list[dict], out: Path) -> list[Path]:
     """One figure per table: each cell's single runs as points, their 2.5-97.5 % range as a bar, the paper's
     value as a cross; ramp above, mainline below, one column per demand. Returns the PNG paths."""

@@ -10,13 +10,14 @@ import os
 from pathlib import Path
 
 from rampgame_experiments.cells import COMPARED, cell_runs, cell_values, mean_ci, of_strategy, strategies_of
-from rampgame_experiments.fidelity import MIN_SEEDS, change, fidelity_figures, fidelity_table
+from rampgame_experiments.fidelity import (MIN_SEEDS, change, fidelity_cell_lines, fidelity_figures,
+                                           fidelity_table)
 from rampgame_experiments.live_view import VIEW_PAGE, view_page_of
 from rampgame_experiments.overrides import describe, load_variants
 from rampgame_experiments.paper import LEVELS, PAPER_FUEL, PAPER_SPEED, PENETRATIONS
 from rampgame_experiments.report_figures import lines_vs_penetration, speed_fuel_bars, strategy_bars, time_space
 from rampgame_experiments.report_page import write_report_page
-from rampgame_run.results import VARIANTS_FILE, read_csv
+from rampgame_run.results import VARIANTS_FILE, WALL_TIME_FILE, read_csv, read_wall_time
 from sumo_bridge.view_record import VIEW_FILE
 
 
@@ -73,14 +74,13 @@ def write_report(out: Path) -> Path:
     demands = sorted({r["demand"] for r in all_rows}, reverse=True)
     seeds = sorted({int(r["seed"]) for r in all_rows})
     failed = [r for r in all_rows if r["status"] != "ok"]
-    wall_file = out / "sweep_wall_time_s.txt"
     lines = ["# rampgame: the paper's experiment", "",
              f"Strategies: {', '.join(strategies) or 'n/a'}" + (f" (Tables 4-5 and the figures: {strategies[0]}; "
                                                                 "all of them side by side at the end)"
                                                                 if len(strategies) > 1 else "") + ".",
              f"Runs: {len(all_rows)} ({len(failed)} failed); seeds {seeds}; mode "
              f"{sorted({r['mode'] for r in all_rows if r['status'] == 'ok'})}.",
-             f"Sweep wall time: {wall_file.read_text().strip()} s." if wall_file.exists() else "", "",
+             _wall_time_line(out, all_rows), "",
              f"SUMO's drivers yield to CAVs that signal a merge (bridge.humans_yield_to_cavs): "
              f"{sorted({str(r.get('humans_yield_to_cavs', 'n/a')) for r in all_rows if r['status'] == 'ok'})}.", "",
              f"Parameters overridden (variant 0, Tables 4-5): {describe(variants[0])}." if variants else "",
@@ -124,6 +124,8 @@ def write_report(out: Path) -> Path:
                   "The paper ran one simulation per cell: its value against the spread of the platform's single "
                   "runs (improvements and reductions against the same seed's baseline run).", ""]
         lines += fidelity_table(rows)
+        lines += ["", "Cell by cell, the paper's numbers within the 2.5-97.5 % range of the platform's single runs:",
+                  ""] + fidelity_cell_lines(rows)
         lines += [""] + [f"![{path.stem}]({path.name})" for path in fidelity_figures(rows, out)] + [""]
     if len(strategies) > 1:
         lines += _comparison(first_variant, strategies, demands)
@@ -256,3 +258,17 @@ def _paired(rows: list[dict], strategies: list[str], demands: list[float]) -> li
                 lines.append(f"| {demand:g} | {penetration:.0%} | {strategy} | {len(cells[0])} | "
                              + " | ".join(stats) + " |")
     return lines + [""]
+
+
+def _wall_time_line(out: Path, rows: list[dict]) -> str:
+    """The sweep's wall time as its last running invocation measured it, with how many of the runs that ran, and
+    the runs' own wall times summed (a sweep resumed over several sessions: no one invocation timed them all)."""
+    wall = read_wall_time(out / WALL_TIME_FILE)
+    if wall is None:
+        return ""
+    seconds, ran = wall
+    own = sum(r["wall_time_s"] for r in rows if r["status"] == "ok" and isinstance(r["wall_time_s"], float))
+    if ran is None:
+        return f"Sweep wall time: {seconds:.1f} s."
+    return (f"Sweep wall time: {seconds:.1f} s for the {ran} run(s) its last invocation ran, of {len(rows)}; "
+            f"the runs' own wall times sum to {own:.0f} s.")

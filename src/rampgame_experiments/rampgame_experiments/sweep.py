@@ -29,7 +29,7 @@ import yaml
 
 from rampgame_run.fresh_process import start_run
 from rampgame_experiments.overrides import Variant, apply
-from rampgame_run.results import VARIANTS_FILE, row_of, write_csv
+from rampgame_run.results import VARIANTS_FILE, WALL_TIME_FILE, row_of, write_csv
 from rampgame_run.run_config import RunConfig
 from rampgame_cav.strategy.registry import strategy_folder
 
@@ -140,6 +140,7 @@ def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
         (spec.out / VARIANTS_FILE).write_text(yaml.safe_dump({"variants": [dict(v) for v in spec.variants]},
                                                              sort_keys=False))
     print(estimate(spec, cells), file=progress, flush=True)
+    to_run = len(_to_run(spec, cells))
     rows, start = [], time.monotonic()
     if spec.cluster:
         _run_on_cluster(spec, cells, rows, start, progress)
@@ -149,13 +150,19 @@ def run_sweep(spec: SweepSpec, progress=sys.stderr) -> list[dict]:
     rows.sort(key=lambda r: (r["variant"], r["demand"], r["penetration"], names.index(r["strategy"] or names[0]),
                              r["seed"]))
     write_csv(spec.out / "results.csv", rows, spec.override_keys())
-    (spec.out / "sweep_wall_time_s.txt").write_text(f"{time.monotonic() - start:.1f}\n")
+    if to_run:  # a sweep that only collects finished runs keeps the wall time of the one that ran them
+        (spec.out / WALL_TIME_FILE).write_text(f"{time.monotonic() - start:.1f} {to_run}\n")
     return rows
+
+
+def _to_run(spec: SweepSpec, cells: list[Cell]) -> list[Cell]:
+    """The cells without a finished run (all of them with ``force``)."""
+    return [c for c in cells if spec.force or not (spec.folder_of(c) / "metrics.json").exists()]
 
 
 def estimate(spec: SweepSpec, cells: list[Cell]) -> str:
     """How long the runs still to do will take at the measured rate (:data:`RUN_SECONDS`), said before they start."""
-    todo = [c for c in cells if spec.force or not (spec.folder_of(c) / "metrics.json").exists()]
+    todo = _to_run(spec, cells)
     seconds = 0.0
     for cell in todo:
         base = spec.base_of(cell)

@@ -6,8 +6,8 @@ import math
 
 import pytest
 
-from rampgame_experiments.fidelity import (change, fidelity_figures, fidelity_rows, fidelity_table, paper_percentile,
-                                           spread, t_975)
+from rampgame_experiments.fidelity import (change, fidelity_cell_lines, fidelity_figures, fidelity_rows,
+                                           fidelity_table, paper_percentile, spread, t_975)
 from rampgame_experiments.paper import PAPER_SPEED
 
 
@@ -79,3 +79,12 @@ def test_the_table_and_the_figures(tmp_path):
     paths = fidelity_figures(ROWS, tmp_path)
     assert [p.name for p in paths] == ["fidelity_speed.png", "fidelity_fuel.png"]
     assert all(p.stat().st_size > 10_000 for p in paths)
+
+
+def test_a_line_per_cell_names_the_numbers_outside():
+    # baseline 8, 10, 12 against the paper's 9.07: inside [8.1, 11.9]; 30 % CAVs 10, 11, 15, 20 against 13.61: inside
+    # [10.075, 19.625]; the gains +25, +10, +25 % against the paper's +50.06 %: outside, above all three
+    assert fidelity_cell_lines(ROWS) == [
+        "- **Congested, 0%**: 1 of 1 inside",
+        "- **Congested, 30%**: 1 of 2 inside; outside: ramp speed improvement (percentile 100)",
+        "- **All cells**: 2 of 3 of the paper's numbers inside the range of single runs"]

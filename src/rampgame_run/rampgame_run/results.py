@@ -21,6 +21,18 @@ CSV_COLUMNS = [
     "cav_max_zone_end_wait_s", "humans_yield_to_cavs", "sim_time_s", "wall_time_s", "mode", "run_dir", "variant",
 ]  # then one column per overridden parameter, named by its key
 VARIANTS_FILE = "variants.yaml"  # a sweep's variants, in its output folder (the format --variants reads)
+# the wall time of the sweep invocation that last ran runs, and how many it ran: "<seconds> <runs>" (before issue
+# 50: "<seconds>" alone); an invocation that only collects finished runs leaves it
+WALL_TIME_FILE = "sweep_wall_time_s.txt"
+
+
+def read_wall_time(path: Path) -> tuple[float, int | None] | None:
+    """The seconds and the number of runs of a sweep's :data:`WALL_TIME_FILE` (``None`` runs in the older form,
+    ``None`` without the file)."""
+    if not path.exists():
+        return None
+    fields = path.read_text().split()
+    return float(fields[0]), (int(fields[1]) if len(fields) > 1 else None)
 
 
 def write_json(path: Path, document: dict) -> None:
