@@ -64,9 +64,11 @@ class V2VMailbox:
     def forget_before(self, step: int) -> None:
         """Drop what was sent more than ``keep_steps`` before ``step`` (lost on the way, never to be delivered)."""
         horizon = step - self._keep
-        for key in [key for key in self._messages if key[3] < horizon]:
-            del self._messages[key]
-        self._dropped = {key for key in self._dropped if key[3] >= horizon}
+        if self._messages:
+            for key in [key for key in self._messages if key[3] < horizon]:
+                del self._messages[key]
+        if self._dropped:
+            self._dropped = {key for key in self._dropped if key[3] >= horizon}
 
 
 @dataclass(frozen=True, slots=True)

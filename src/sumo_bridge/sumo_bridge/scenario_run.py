@@ -70,7 +70,7 @@ class RunCounters:
     speed_mismatches: int = 0       # commanded vehicle-steps whose end speed differs from the command
 
 
-@dataclass
+@dataclass(slots=True)
 class AppliedCommands:
     """What :meth:`ScenarioRun.advance` did with one step's commands."""
 
@@ -120,6 +120,7 @@ class ScenarioRun:
         self._samples: dict[str, VehicleSample] = {}
         self.human_vehicle = scenario.bridge.human_vehicle
         self._driver_input: DriverInput | None = None  # SUMO drives the human's vehicle until the first input
+        self._empty_road: tuple | None = None  # an empty road's columns and radar (the first step's, at least)
         self.current = self._step_data(0, 0.0, (), (), set(), ())
         self._index = self.current.index
 
@@ -185,6 +186,9 @@ class ScenarioRun:
         the lane changes asked for, show the signalled wishes. Plain Python over the step's few commands: numpy's
         fixed cost per call is more than this loop's at up to a few dozen CAVs (``bench_direct.py``)."""
         vehicles, samples = self.scenario.vehicles, self._samples
+        if not commands and (self._driver_input is None or self.human_vehicle not in samples):
+            self._held = {}  # nothing to hold, nothing to change or signal
+            return
         vehicle_ids, accelerations = [], []
         lane_changes: dict[int, int] = {}  # position in vehicle_ids -> SUMO lane index
         for k, command in enumerate(commands):
@@ -322,21 +326,26 @@ class ScenarioRun:
                 self.collided += pair
                 c.collisions += 1
                 c.cav_collisions += any(v in self._cav_ids for v in pair)
-        c.teleports += len(counts.teleported)
-        c.cav_teleports += sum(v in self._cav_ids for v in counts.teleported)
-        self._controlled.difference_update(counts.arrived)
-        self._signalling.difference_update(counts.arrived)
-        for vehicle_id in counts.arrived:
-            self._lease.pop(vehicle_id, None)
+        cav_ids = self._cav_ids
+        if counts.teleported:
+            c.teleports += len(counts.teleported)
+            c.cav_teleports += sum(v in cav_ids for v in counts.teleported)
+        left: tuple[str, ...] = ()
+        if counts.arrived:
+            self._controlled.difference_update(counts.arrived)
+            self._signalling.difference_update(counts.arrived)
+            for vehicle_id in counts.arrived:
+                self._lease.pop(vehicle_id, None)
+            left = tuple(v for v in counts.arrived if v in cav_ids)
         self._samples = self.sim.vehicles()
-        self._check_held()
+        if self._held:
+            self._check_held()
         step = self.current.step + 1
-        cavs_present = {vid for vid in self._samples if vid in self._cav_ids}
-        entered = tuple(v for v in counts.departed if v in self._cav_ids)
+        cavs_present = {vid for vid in self._samples if vid in cav_ids} if self._samples else set()
+        entered = tuple(v for v in counts.departed if v in cav_ids) if counts.departed else ()
         if self.scenario.bridge.gui:
             for vehicle_id in entered:
                 self.sim.draw_range(vehicle_id, self.scenario.radar.front_range, RADAR_RANGE_COLOR)
-        left = tuple(v for v in counts.arrived if v in self._cav_ids)
         self.current = self._step_data(step, counts.time, entered, left, cavs_present,
                                        tuple(self.channel.due(step, cavs_present)))
         self._index = self.current.index
@@ -382,6 +391,8 @@ class ScenarioRun:
     def _step_data(self, step: int, time: float, entered: tuple[str, ...], left: tuple[str, ...],
                    cavs_present: set[str], deliveries: tuple[Delivery, ...]) -> StepData:
         samples = self._samples
+        if not samples and self._empty_road is not None:  # arrays of no vehicle hold nothing: the same every step
+            return StepData(step, time, (), *self._empty_road, (), entered, left, deliveries)
         ids = tuple(samples)
         n = len(ids)
         cav_ids, controlled_ids, origin_of = self._cav_ids, self._controlled, self._origin
@@ -399,6 +410,8 @@ class ScenarioRun:
         active = tuple(v for v in ids if v in cavs_present)
         cav_index = np.flatnonzero(is_cav)
         radar = self.radar.scan(s, lane, speed, cav_index)
+        if n == 0:
+            self._empty_road = (origin, lane, s, speed, accel, length, x, y, heading, is_cav, controlled, radar)
         return StepData(step, time, ids, origin, lane, s, speed, accel, length, x, y, heading, is_cav, controlled,
                         radar, active, entered, left, deliveries)
 

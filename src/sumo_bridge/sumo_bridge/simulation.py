@@ -45,9 +45,10 @@ class SumoOptions:
     collision_action: str = "warn"
 
 
-@dataclass(frozen=True)
+@dataclass(slots=True)
 class StepCounts:
-    """What SUMO's simulation domain reported for the last step."""
+    """What SUMO's simulation domain reported for the last step (a value built every step: slotted, not frozen,
+    as :class:`VehicleSample`)."""
 
     time: float
     departed: tuple[str, ...]

@@ -59,6 +59,28 @@ def test_five_minutes_of_legacy_traffic_are_served_and_cleared(tmp_path):
     assert c.collisions == 0 and c.teleports == 0
 
 
+COLUMNS = ("origin", "lane", "s", "speed", "acceleration", "length", "x", "y", "heading", "is_cav", "controlled")
+
+
+def test_an_empty_road_has_the_columns_a_full_one_has(tmp_path):
+    # an empty road's steps share one set of arrays of no vehicle: of the dtypes a road with vehicles has
+    scenario = ScenarioConfig().replace("demand", flow_veh_per_h=1400.0, duration=10.0, penetration=0.5, seed=2)
+    core = ScenarioRun(scenario, tmp_path)
+    full = None
+    while not core.finished:
+        core.advance([])
+        if core.current.ids and full is None:
+            full = core.current
+    core.close()
+    empty = core.current
+    assert full is not None and not empty.ids and empty.step > 1
+    for name in COLUMNS:
+        column = getattr(empty, name)
+        assert column.shape == (0,) and column.dtype == getattr(full, name).dtype, name
+    assert empty.radar.first.dtype == full.radar.first.dtype and len(empty.radar.distance) == 0
+    assert empty.active_cavs == () and empty.index == {}
+
+
 def test_yaml_scenario_and_its_errors(tmp_path):
     good = tmp_path / "s.yaml"
     good.write_text("demand:\n  flow_veh_per_h: 1400\n  drivers:\n    sigma: [0.2, 0.4]\nv2v:\n  loss: 0.2\n")
