@@ -81,6 +81,20 @@ def _per_seed(rows: list[dict], column: str, demand: float, penetration: float) 
             and isinstance(r[column], float) and math.isfinite(r[column])}
 
 
+def _single_runs(rows: list[dict], quantity: str, paper: dict, better: str, cls: str, demand: float, k: int
+                 ) -> tuple[list[float], list[float], float | None, float | None]:
+    """A cell's single runs of one class and quantity: their values, their changes against the same seed's baseline
+    run, and the paper's value and change (None where the paper has no such row)."""
+    column, penetration = f"{cls}_{quantity}", PENETRATIONS[k]
+    runs = _per_seed(rows, column, demand, penetration)
+    base = _per_seed(rows, column, demand, 0.0)
+    changes = [change(v, base[seed], better) for seed, v in runs.items() if seed in base] if penetration > 0 else []
+    values = paper.get((demand, cls))
+    if values is None:
+        return list(runs.values()), changes, None, None
+    return list(runs.values()), changes, values[k], change(values[k], values[0], better)
+
+
 def fidelity_rows(rows: list[dict]) -> list[dict]:
     """Every number of Tables 4-5 the sweep's ``rows`` have two runs or more of: the table, class, demand,
     penetration, what is measured ("value" or "change", against the same seed's baseline) and its
@@ -89,21 +103,17 @@ def fidelity_rows(rows: list[dict]) -> list[dict]:
     demands = sorted({r["demand"] for r in rows}, reverse=True)
     for table, quantity, _, _, paper, better in TABLES:
         for cls in CLASSES:
-            column = f"{cls}_{quantity}"
             for demand in demands:
-                paper_values = paper.get((demand, cls))
-                if paper_values is None:
-                    continue
-                base = _per_seed(rows, column, demand, 0.0)
                 for k, penetration in enumerate(PENETRATIONS):
-                    runs = _per_seed(rows, column, demand, penetration)
+                    values, changes, paper_value, paper_change = _single_runs(rows, quantity, paper, better, cls,
+                                                                              demand, k)
+                    if paper_value is None:
+                        continue
                     entry = dict(table=table, cls=cls, demand=demand, penetration=penetration)
-                    if len(runs) >= 2:
-                        out.append(dict(entry, measure="value", spread=spread(list(runs.values()), paper_values[k])))
-                    changes = [change(v, base[seed], better) for seed, v in runs.items() if seed in base]
-                    if penetration > 0 and len(changes) >= 2:
-                        out.append(dict(entry, measure="change", spread=spread(
-                            changes, change(paper_values[k], paper_values[0], better))))
+                    if len(values) >= 2:
+                        out.append(dict(entry, measure="value", spread=spread(values, paper_value)))
+                    if len(changes) >= 2:
+                        out.append(dict(entry, measure="change", spread=spread(changes, paper_change)))
     return out
 
 
@@ -151,36 +161,42 @@ def fidelity_cell_lines(rows: list[dict]) -> list[str]:
 
 def fidelity_figures(rows: list[dict], out: Path) -> list[Path]:
     """One figure per table: each cell's single runs as points, their 2.5-97.5 % range as a bar, the paper's
-    value as a cross; ramp above, mainline below, one column per demand. Returns the PNG paths."""
+    value as a cross; one row per class and measure (ramp, its improvement or reduction, mainline, its change),
+    one column per demand. Returns the PNG paths."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
     demands = sorted({r["demand"] for r in rows}, reverse=True)
+    panels = [(cls, measure) for cls in CLASSES for measure in ("value", "change")]
     paths = []
     jitter = np.random.default_rng(0)  # the points' horizontal spread only: the figure is the same every time
-    for table, quantity, name, unit, paper, _ in TABLES:
-        fig, axes = plt.subplots(len(CLASSES), len(demands), figsize=(3.6 * len(demands), 6.4), squeeze=False)
-        for row_i, cls in enumerate(CLASSES):
+    for table, quantity, name, unit, paper, better in TABLES:
+        fig, axes = plt.subplots(len(panels), len(demands), figsize=(3.6 * len(demands), 3.0 * len(panels)),
+                                 squeeze=False)
+        for row_i, (cls, measure) in enumerate(panels):
             for col_i, demand in enumerate(demands):
                 ax = axes[row_i][col_i]
-                for k, penetration in enumerate(PENETRATIONS):
-                    runs = list(_per_seed(rows, f"{cls}_{quantity}", demand, penetration).values())
+                for k in range(len(PENETRATIONS)):
+                    values, changes, paper_value, paper_change = _single_runs(rows, quantity, paper, better, cls,
+                                                                              demand, k)
+                    runs, mark = (values, paper_value) if measure == "value" else (changes, paper_change)
                     if runs:
                         ax.scatter(k + jitter.uniform(-0.15, 0.15, len(runs)), runs, s=9, color="tab:blue",
-                                   alpha=0.6, label="platform, one run" if k == 0 else None)
+                                   alpha=0.6, label="platform, one run" if k == 1 else None)
                     if len(runs) >= 2:
                         low, high = np.percentile(runs, [2.5, 97.5])
                         ax.plot([k + 0.25, k + 0.25], [low, high], color="tab:blue", lw=2,
-                                label="2.5-97.5 % of runs" if k == 0 else None)
-                    if (demand, cls) in paper:
-                        ax.scatter([k], [paper[demand, cls][k]], marker="x", s=60, color="tab:red", zorder=3,
-                                   label="paper (one run)" if k == 0 else None)
+                                label="2.5-97.5 % of runs" if k == 1 else None)
+                    if mark is not None and (measure == "value" or k > 0):
+                        ax.scatter([k], [mark], marker="x", s=60, color="tab:red", zorder=3,
+                                   label="paper (one run)" if k == 1 else None)
                 ax.set_xticks(range(len(PENETRATIONS)), [f"{p:.0%}" for p in PENETRATIONS])
-                ax.set_title(f"{LEVELS.get(demand, demand)}, {cls}", fontsize=9)
+                what = "" if measure == "value" else (", improvement" if better == "higher" else ", reduction")
+                ax.set_title(f"{LEVELS.get(demand, demand)}, {cls}{what}", fontsize=9)
                 if col_i == 0:
-                    ax.set_ylabel(f"{name} ({unit})")
+                    ax.set_ylabel(f"{name} ({unit})" if measure == "value" else "% against the same seed's 0 %")
         axes[0][0].legend(fontsize=7)
         fig.suptitle(f"{table}: the paper's value among the platform's single runs")
         fig.tight_layout()
