@@ -10,8 +10,8 @@ from __future__ import annotations
 import pytest
 
 from rampgame_cav.strategy import LANE_RAMP, Detection, EgoState, Geometry, Origin, StrategyConfig
-from rampgame_cav.strategy.conflict import (find_conflicts, is_game_pair, is_potential_conflict, plays_merging_games,
-                                            stands_at_zone_end)
+from rampgame_cav.strategy.conflict import (ZONE_END_REACH, find_conflicts, halts_near_zone_end, is_game_pair,
+                                            is_potential_conflict, plays_merging_games, stands_at_zone_end)
 from rampgame_cav.strategy.lanes import (fits_behind, is_clear_of_entry, is_lane_change_safe, leader_ahead_of,
                                          neighbours, time_to_collision)
 
@@ -54,6 +54,19 @@ def test_the_papers_literal_band_is_front_to_front():
     literal = StrategyConfig(conflict_include_lengths=False)
     for distance, conflict in ((15.0, False), (14.99, True), (-15.0, False), (-14.99, True)):
         assert is_potential_conflict(literal, 10.0, 4.0, distance, 10.0, 6.0) == conflict
+
+
+def test_halting_near_the_zone_end_by_hand():
+    # the 89 m zone, the 10 m reach: an unmerged ramp vehicle below 0.1 m/s with its front at 79 m up to 89 m
+    zone = GEOMETRY.merge_zone_length
+    assert ZONE_END_REACH == 10.0
+    for lane, s, speed, halts in ((LANE_RAMP, zone - 10.0, 0.0, True), (LANE_RAMP, zone - 10.01, 0.0, False),
+                                  (LANE_RAMP, zone - 0.01, 0.099, True), (LANE_RAMP, zone - 0.01, 0.1, False),
+                                  (LANE_RAMP, zone, 0.0, False), (LANE_RAMP, 50.0, 5.0, False),
+                                  (0, zone - 4.0, 0.0, False), (0, zone - 4.0, 5.0, False)):
+        assert halts_near_zone_end(lane, s, speed, GEOMETRY) == halts, (lane, s, speed)
+    assert halts_near_zone_end(LANE_RAMP, zone - 15.0, 0.0, GEOMETRY, reach=15.0)
+    assert not halts_near_zone_end(LANE_RAMP, zone - 15.0, 0.0, GEOMETRY, reach=14.0)
 
 
 def test_where_merging_games_are_played():
