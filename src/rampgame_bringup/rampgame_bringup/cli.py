@@ -1,9 +1,9 @@
 """The ``rampgame`` command line: a parser over the subcommands of each package, in one table.
 
 Each subcommand lives with its job: a run's (``run``, ``launch``, ``drive``, ``smoke``) in rampgame_run, the
-experiments' (``sweep``, ``sensitivity``, ``report``, ``analyze``, ``view``, ``safety``) in rampgame_experiments,
-the learning bench's (``train``) in rampgame_learning. Exit codes: 0 success, 1 a run failed, 2 bad input (the
-message names the field and the allowed range; nothing is written).
+experiments' (``sweep``, ``sensitivity``, ``report``, ``compare``, ``analyze``, ``view``, ``safety``) in
+rampgame_experiments, the learning bench's (``train``) in rampgame_learning. Exit codes: 0 success, 1 a run
+failed, 2 bad input (the message names the field and the allowed range; nothing is written).
 """
 
 from __future__ import annotations
@@ -23,6 +23,7 @@ SUBCOMMANDS = {  # name -> what adds it (its options and handler), in the order 
     "train": learning.add_train,
     "launch": run.add_launch,
     "report": experiments.add_report,
+    "compare": experiments.add_compare,
     "analyze": experiments.add_analyze,
     "view": experiments.add_view,
     "drive": run.add_drive,

@@ -48,3 +48,12 @@ def cell_runs(rows: list[dict], demand: float, penetration: float, strategy: str
     """The successful runs of one cell of one strategy ("": the runs without CAVs)."""
     return [r for r in rows if r["status"] == "ok" and r["demand"] == demand and r["penetration"] == penetration
             and r["strategy"] == strategy]
+
+
+def paired_differences(rows: list[dict], demand: float, penetration: float, strategy: str, reference: str,
+                       column: str) -> list[float]:
+    """``column`` of ``strategy`` minus that of ``reference``, seed by seed (same traffic), over the seeds both
+    ran successfully."""
+    theirs = {r["seed"]: r[column] for r in cell_runs(rows, demand, penetration, reference)}
+    return [r[column] - theirs[r["seed"]] for r in cell_runs(rows, demand, penetration, strategy)
+            if r["seed"] in theirs]

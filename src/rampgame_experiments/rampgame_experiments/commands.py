@@ -1,5 +1,5 @@
-"""The subcommands of the experiments: ``rampgame sweep``, ``sensitivity``, ``report``, ``analyze``, ``view`` and
-``safety``
+"""The subcommands of the experiments: ``rampgame sweep``, ``sensitivity``, ``report``, ``compare``, ``analyze``,
+``view`` and ``safety``
 (each an ``add_*`` for the ``rampgame`` command's table, rampgame_bringup.cli, and its handler)."""
 
 from __future__ import annotations
@@ -113,6 +113,16 @@ def _safety(args: argparse.Namespace) -> int:
     return 0
 
 
+def _compare(args: argparse.Namespace) -> int:
+    from rampgame_experiments.comparison import comparison_table
+    from rampgame_run.results import read_csv
+
+    if not (args.dir / "results.csv").is_file():
+        raise ValueError(f"{args.dir} has no results.csv")
+    print("\n".join(comparison_table(read_csv(args.dir / "results.csv"), args.seeds, args.reference)))
+    return 0
+
+
 def add_sweep(sub) -> None:
     """``rampgame sweep``: the paper's grid into DIR/results.csv, report.md, report.html and plots."""
     sweep = sub.add_parser("sweep", help="the paper's grid into DIR/results.csv, report.md, report.html and plots")
@@ -200,3 +210,14 @@ def add_safety(sub) -> None:
     safety = sub.add_parser("safety", help="one safety table over the campaign sweeps in DIR (scripts/stress.sh)")
     safety.add_argument("dir", type=Path, help="folder of campaign sweeps (scripts/stress.sh output)")
     safety.set_defaults(handler=_safety)
+
+
+def add_compare(sub) -> None:
+    """``rampgame compare``: a sweep's strategies against one of them and against no CAVs on chosen seeds."""
+    compare = sub.add_parser("compare", help="a sweep's strategies against a reference strategy and no CAVs on "
+                             "chosen seeds, paired on the same traffic (a markdown table)")
+    compare.add_argument("dir", type=Path, help="a sweep's output folder (with results.csv)")
+    compare.add_argument("--seeds", type=ints, required=True, help="comma-separated seeds to compare on")
+    compare.add_argument("--reference", default="game_theory", help="the strategy the others are paired against "
+                         "(default game_theory)")
+    compare.set_defaults(handler=_compare)

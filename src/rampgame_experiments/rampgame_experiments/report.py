@@ -9,7 +9,8 @@ import math
 import os
 from pathlib import Path
 
-from rampgame_experiments.cells import COMPARED, cell_runs, cell_values, mean_ci, of_strategy, strategies_of
+from rampgame_experiments.cells import (COMPARED, cell_runs, cell_values, mean_ci, of_strategy, paired_differences,
+                                        strategies_of)
 from rampgame_experiments.fidelity import (MIN_SEEDS, change, fidelity_cell_lines, fidelity_figures,
                                            fidelity_table)
 from rampgame_experiments.live_view import VIEW_PAGE, view_page_of
@@ -224,15 +225,6 @@ def _comparison(rows: list[dict], strategies: list[str], demands: list[float]) -
         lines.append("")
     lines += _paired(rows, strategies, demands)
     return lines + ["![strategies](strategies.png)", ""]
-
-
-def paired_differences(rows: list[dict], demand: float, penetration: float, strategy: str, reference: str,
-                       column: str) -> list[float]:
-    """``column`` of ``strategy`` minus that of ``reference``, seed by seed (same traffic), over the seeds both
-    ran successfully."""
-    theirs = {r["seed"]: r[column] for r in cell_runs(rows, demand, penetration, reference)}
-    return [r[column] - theirs[r["seed"]] for r in cell_runs(rows, demand, penetration, strategy)
-            if r["seed"] in theirs]
 
 
 def _paired(rows: list[dict], strategies: list[str], demands: list[float]) -> list[str]:

@@ -5,7 +5,8 @@ from __future__ import annotations
 import pytest
 
 from rampgame_experiments.cells import COMPARED
-from rampgame_experiments.report import _paired, paired_differences
+from rampgame_experiments.cells import paired_differences
+from rampgame_experiments.report import _paired
 
 
 def _row(strategy: str, seed: int, ramp_speed: float, status: str = "ok") -> dict:
