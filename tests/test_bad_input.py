@@ -87,7 +87,20 @@ CASES = {
     "override without a value": (lambda d: [*SWEEP, "--set", "strategy.min_gap="], r"--set expects KEY=VALUE"),
     "malformed variants file": (lambda d: [*SWEEP, "--variants", _config(d, "variants: {a: 1}\n")],
                                 r"must hold 'variants:', a non-empty list"),
+    "comparison of a folder without results": (lambda d: ["compare", str(d), "--seeds", "1"], r"has no results.csv"),
+    "comparison on a seed the sweep lacks": (lambda d: ["compare", str(_results(d)), "--seeds", "1,4"],
+                                             r"no run of seed\(s\) \[4\] in the sweep \(its seeds: \[1\]\)"),
+    "comparison against a strategy the sweep lacks": (
+        lambda d: ["compare", str(_results(d)), "--seeds", "1", "--reference", "fifo"],
+        r"reference 'fifo' has no run among seeds \[1\]"),
 }
+
+
+def _results(folder: Path) -> Path:
+    """A sweep folder whose results.csv holds one game-theory run of seed 1 and its no-CAV baseline."""
+    _write(folder / "results.csv", "demand,penetration,seed,strategy,status,ramp_avg_speed_mps\n"
+           "3400.0,0.0,1,,ok,10.0\n3400.0,0.3,1,game_theory,ok,11.0\n")
+    return folder
 
 
 def _junk_bag(folder: Path) -> Path:
