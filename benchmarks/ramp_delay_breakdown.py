@@ -5,8 +5,8 @@ Takes two run folders of one cell and seed (``rampgame run`` or a sweep's ``runs
 ``trajectories.npz`` and ``view.npz``), e.g. the game's and a learned policy's. For every ramp vehicle of both
 runs: the time from its entry to the start of the merging zone, from there to its merge (its first sample in a
 mainline lane), from the merge to the end of the zone and from there to its exit, each the mean over the paired
-vehicles; then, from the view records (10 Hz), how long ramp vehicles stayed unmerged inside the zone and the
-share of those frames in each role (free, leader, follower). docs/learning.md reads the learned merger's losses
+vehicles; then, from the view records (10 Hz), how long ramp vehicles stayed unmerged inside the zone and
+the share of the ramp CAVs' frames there in each role (free, leader, follower). docs/learning.md reads the learned merger's losses
 with it.
 
 Run: ``source scripts/env.sh && python benchmarks/ramp_delay_breakdown.py RUN_A RUN_B``.
@@ -22,7 +22,7 @@ import numpy as np
 from rampgame_wire.enums import LANE_RAMP, Role
 from sumo_bridge.metrics import TRAJECTORIES_FILE
 from sumo_bridge.scenario import ScenarioConfig
-from sumo_bridge.view_record import VIEW_FILE, read_view
+from sumo_bridge.view_record import CLASS_CAV, VIEW_FILE, read_view
 
 STRETCHES = ("entry to the zone", "zone start to the merge", "merge to the zone end", "zone end to the exit")
 
@@ -48,14 +48,17 @@ def stretch_times(run: Path, zone_length: float) -> dict[str, np.ndarray]:
 
 
 def zone_roles(run: Path) -> tuple[int, int, dict[str, float]]:
-    """Frames of unmerged ramp vehicles inside the zone, the ramp vehicles seen, and the share of each role."""
+    """Frames of unmerged ramp vehicles inside the zone, those of the ramp CAVs among them, and the share of each
+    role in the CAVs' frames."""
     view = read_view(run / VIEW_FILE)
-    ramp = np.char.startswith(view["vehicle_id"].astype(str), "ramp")
-    in_zone = ramp[view["row_vehicle"]] & (view["row_lane"] == LANE_RAMP) & (view["row_s"] >= 0.0)
-    roles = view["row_role"][in_zone]
+    vehicle = view["row_vehicle"]
+    ramp = np.char.startswith(view["vehicle_id"].astype(str), "ramp")[vehicle]
+    in_zone = ramp & (view["row_lane"] == LANE_RAMP) & (view["row_s"] >= 0.0)
+    cav = in_zone & (view["vehicle_class"][vehicle] == CLASS_CAV)
+    roles = view["row_role"][cav]
     shares = {role.name.lower(): float(np.mean(roles == role)) if len(roles) else float("nan")
               for role in (Role.FREE, Role.LEADER, Role.FOLLOWER)}
-    return int(in_zone.sum()), int(ramp.sum()), shares
+    return int(in_zone.sum()), int(cav.sum()), shares
 
 
 def main() -> None:
@@ -66,6 +69,10 @@ def main() -> None:
                         default=ScenarioConfig().network.geometry.merge_zone_length,
                         help="the merging zone's length, m (default: the paper's network)")
     args = parser.parse_args()
+    for run in (args.a, args.b):
+        missing = [name for name in (TRAJECTORIES_FILE, VIEW_FILE) if not (run / name).is_file()]
+        if missing:
+            raise SystemExit(f"{run} has no {' or '.join(missing)}: give the folders of two finished runs")
     a, b = stretch_times(args.a, args.zone_length), stretch_times(args.b, args.zone_length)
     paired = sorted(set(a) & set(b))
     if not paired:
@@ -80,9 +87,9 @@ def main() -> None:
     print(f"  {'entry to the exit':24s} {total_a.mean():7.3f} -> {total_b.mean():7.3f}  "
           f"({(total_b - total_a).mean():+.3f}); slower by > 0.1 s: {np.mean(total_b > total_a + 0.1):.0%} of them")
     for run in (args.a, args.b):
-        frames, vehicles, shares = zone_roles(run)
-        print(f"  {run}: unmerged in the zone {frames} frames (10 Hz) for {vehicles} ramp vehicles; roles there: "
-              + ", ".join(f"{name} {share:.0%}" for name, share in shares.items()))
+        frames, cav_frames, shares = zone_roles(run)
+        print(f"  {run}: ramp vehicles unmerged in the zone {frames} frames (10 Hz), the CAVs {cav_frames}; the "
+              "CAVs' roles there: " + ", ".join(f"{name} {share:.0%}" for name, share in shares.items()))
 
 
 if __name__ == "__main__":
