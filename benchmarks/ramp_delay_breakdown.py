@@ -6,8 +6,8 @@ Takes two run folders of one cell and seed (``rampgame run`` or a sweep's ``runs
 runs: the time from its entry to the start of the merging zone, from there to its merge (its first sample in a
 mainline lane), from the merge to the end of the zone and from there to its exit, each the mean over the paired
 vehicles; then, from the view records (10 Hz), how long ramp vehicles stayed unmerged inside the zone and
-the share of the ramp CAVs' frames there in each role (free, leader, follower). docs/learning.md reads the learned merger's losses
-with it.
+the share of the ramp CAVs' frames there in each role (free, leader, follower). docs/learning.md reads the
+learned merger's losses with it.
 
 Run: ``source scripts/env.sh && python benchmarks/ramp_delay_breakdown.py RUN_A RUN_B``.
 """
