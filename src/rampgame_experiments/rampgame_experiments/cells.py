@@ -54,6 +54,11 @@ def paired_differences(rows: list[dict], demand: float, penetration: float, stra
                        column: str) -> list[float]:
     """``column`` of ``strategy`` minus that of ``reference``, seed by seed (same traffic), over the seeds both
     ran successfully."""
-    theirs = {r["seed"]: r[column] for r in cell_runs(rows, demand, penetration, reference)}
-    return [r[column] - theirs[r["seed"]] for r in cell_runs(rows, demand, penetration, strategy)
-            if r["seed"] in theirs]
+    return seed_differences(cell_runs(rows, demand, penetration, strategy),
+                            cell_runs(rows, demand, penetration, reference), column)
+
+
+def seed_differences(runs: list[dict], reference_runs: list[dict], column: str) -> list[float]:
+    """``column`` of each run minus that of the reference run on the same seed (a run without one left out)."""
+    theirs = {r["seed"]: r[column] for r in reference_runs}
+    return [r[column] - theirs[r["seed"]] for r in runs if r["seed"] in theirs]

@@ -6,7 +6,7 @@ from __future__ import annotations
 from collections.abc import Sequence
 
 from rampgame_cav.strategy.registry import strategy_folder
-from rampgame_experiments.cells import cell_runs, mean_ci, paired_differences, strategies_of
+from rampgame_experiments.cells import cell_runs, mean_ci, paired_differences, seed_differences, strategies_of
 
 HEADER = ("| demand | CAVs | strategy | seeds | ramp m/s | vs {ref} (paired) | vs no CAVs (paired) | mainline m/s | "
           "vs {ref} | ramp fuel g/mile | collisions | teleports | longest CAV zone-end wait s | min TTC s | "
@@ -15,18 +15,16 @@ HEADER = ("| demand | CAVs | strategy | seeds | ramp m/s | vs {ref} (paired) | v
 
 def of_seeds(rows: list[dict], seeds: Sequence[int]) -> list[dict]:
     """The rows of the given seeds; a seed no row has is an error, named."""
-    present = {int(r["seed"]) for r in rows}
-    missing = sorted(set(seeds) - present)
+    present, wanted = {int(r["seed"]) for r in rows}, set(seeds)
+    missing = sorted(wanted - present)
     if missing:
         raise ValueError(f"no run of seed(s) {missing} in the sweep (its seeds: {sorted(present)})")
-    return [r for r in rows if int(r["seed"]) in set(seeds)]
+    return [r for r in rows if int(r["seed"]) in wanted]
 
 
 def against_baseline(rows: list[dict], demand: float, penetration: float, strategy: str, column: str) -> list[float]:
     """``column`` of ``strategy``'s runs minus that of the run without CAVs on the same seed, seed by seed."""
-    baseline = {r["seed"]: r[column] for r in cell_runs(rows, demand, 0.0, "")}
-    return [r[column] - baseline[r["seed"]] for r in cell_runs(rows, demand, penetration, strategy)
-            if r["seed"] in baseline]
+    return seed_differences(cell_runs(rows, demand, penetration, strategy), cell_runs(rows, demand, 0.0, ""), column)
 
 
 def verdict(differences: list[float]) -> str:
