@@ -4,7 +4,10 @@ Runs one scenario (default: congested 3400 veh/h, 100 % CAVs, seed 1) in direct 
 in that same run, SUMO's own work (``simulationStep`` and the two subscription reads, through a timing proxy
 on the libsumo module) and each part of the rest: the vehicle records, the step's columns, the radar, the
 agents' decisions, applying the commands, the metrics. Prints each part per step and the full direct step's
-ratio to SUMO's step plus its read (the run's start, building the network and SUMO's loading, excluded).
+ratio to SUMO's step plus its read (the run's start, building the network and SUMO's loading, excluded), and two
+parts within those: SUMO's own calls that apply the commands (``setSpeed``, ``changeLane``, the speed and lane-change
+modes; within "commands") and the playing CAVs' game code (``GameTheoryStrategy.decide_tracked``; within
+"decisions"), with the ratio the step would have without each: the most compiling that code could gain.
 
 Run: ``source scripts/env.sh && python benchmarks/bench_direct.py --duration 300``; with ``--growth``, SUMO's cost and
 the rest per step at 1400, 3400 and 5100 veh/h (three lanes), each at 30 % and 100 % CAVs, in one invocation.
@@ -22,6 +25,7 @@ from types import ModuleType
 from typing import Any
 
 from bench_args import add_cell_arguments
+from rampgame_cav.strategy.game_theory import GameTheoryStrategy
 from rampgame_run.direct import DirectAgents
 from rampgame_run.run_config import RunConfig
 from sumo_bridge.metrics import MetricsCollector
@@ -30,6 +34,8 @@ from sumo_bridge.scenario_run import ScenarioRun
 
 TIMES: dict[str, float] = defaultdict(float)
 VEHICLES = [0]  # vehicle-steps seen by the last measure() (the vehicle records' sizes)
+# SUMO's per-vehicle calls that apply a command (libsumo.vehicle), timed as "SUMO commands"
+COMMAND_CALLS = ("setSpeed", "changeLane", "setSpeedMode", "setLaneChangeMode")
 REPO = Path(__file__).resolve().parents[1]
 
 
@@ -70,7 +76,8 @@ def measure(demand: float, penetration: float, duration: float, scenario: Scenar
         api = core.sim._api
         core.sim._api = Proxy(api, {"simulationStep": "SUMO step"},
                               simulation=Proxy(api.simulation, {"getSubscriptionResults": "SUMO read, simulation"}),
-                              vehicle=Proxy(api.vehicle, {"getAllSubscriptionResults": "SUMO read, vehicles"}))
+                              vehicle=Proxy(api.vehicle, {"getAllSubscriptionResults": "SUMO read, vehicles",
+                                                          **dict.fromkeys(COMMAND_CALLS, "SUMO commands")}))
         read_vehicles = timed("vehicle records", core.sim.vehicles)
 
         def vehicles() -> dict:
@@ -86,13 +93,18 @@ def measure(demand: float, penetration: float, duration: float, scenario: Scenar
         agents = DirectAgents(core, config.strategy_name, config.strategy)
         observe, decide, advance = (timed("metrics", collector.observe_data), timed("decisions", agents.step),
                                     timed("advance", core.advance))
-        steps, start = 0, time.perf_counter()
-        while not core.finished:
-            data = core.current
-            observe(data)
-            advance(*decide(data))
-            steps += 1
-        total = time.perf_counter() - start
+        game = GameTheoryStrategy.decide_tracked
+        GameTheoryStrategy.decide_tracked = timed("game code", game)
+        try:
+            steps, start = 0, time.perf_counter()
+            while not core.finished:
+                data = core.current
+                observe(data)
+                advance(*decide(data))
+                steps += 1
+            total = time.perf_counter() - start
+        finally:
+            GameTheoryStrategy.decide_tracked = game
         core.close()
     read = TIMES["SUMO read, simulation"] + TIMES["SUMO read, vehicles"]
     parts = {
@@ -107,6 +119,7 @@ def measure(demand: float, penetration: float, duration: float, scenario: Scenar
         "metrics": TIMES["metrics"],
     }
     parts["loop"] = total - sum(parts.values())
+    parts.update({"of which SUMO commands": TIMES["SUMO commands"], "of which game code": TIMES["game code"]})
     return steps, total, parts
 
 
@@ -141,6 +154,8 @@ def main() -> None:
         print(f"{name:>24} {1e6 * seconds / steps:>9.1f} {seconds / total:>7.1%}")
     print(f"{'direct step':>24} {1e6 * total / steps:>9.1f}")
     print(f"direct step / (SUMO step + read) = {total / sumo:.2f}")
+    for part in ("SUMO commands", "game code"):
+        print(f"  without {part}: {(total - parts['of which ' + part]) / sumo:.2f}")
 
 
 if __name__ == "__main__":

@@ -11,4 +11,13 @@ repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 # shellcheck source=scripts/env.sh
 source "$repo/scripts/env.sh"
 cd "$repo"
-rampgame_exec --replace rampgame_bringup rampgame sweep --mode ros --graph composed --out results "$@"
+# the main job's graph is composed in one process; with another --mode (direct: no DDS graph) there is none to arrange
+graph=(--graph composed)
+previous=""
+for arg in "$@"; do
+  if { [ "$previous" = --mode ] && [ "$arg" != ros ]; } || { [[ "$arg" == --mode=* ]] && [ "$arg" != --mode=ros ]; }; then
+    graph=()
+  fi
+  previous="$arg"
+done
+rampgame_exec --replace rampgame_bringup rampgame sweep --mode ros "${graph[@]}" --out results "$@"

@@ -23,6 +23,16 @@ modules:
       x_leader_ahead_of__mutmut_13: two tracks at the same distance in one lane (<= instead of <) cannot exist
       x_neighbours__mutmut_8: two leaders at the same distance in one lane (<= instead of <) cannot exist
       x_neighbours__mutmut_12: two followers at the same distance in one lane (>= instead of >) cannot exist
+  rampgame_cav/strategy/consensus.py:
+    tests: [test/test_strategy_equations.py, test/test_strategy_properties.py, test/test_strategy_scenarios.py]
+    equivalent: {}
+  rampgame_cav/strategy/costs.py:
+    tests: [test/test_strategy_equations.py, test/test_eco_term.py, test/test_strategy_properties.py,
+            test/test_strategy_scenarios.py]
+    equivalent: {}
+  rampgame_cav/strategy/game.py:
+    tests: [test/test_strategy_equations.py, test/test_strategy_properties.py, test/test_strategy_scenarios.py]
+    equivalent: {}
   sumo_bridge/metrics.py:
     tests: [test/test_metrics_collector.py]
     equivalent:

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import ast
+import json
 import os
 import subprocess
 from pathlib import Path
@@ -84,3 +85,20 @@ def test_env_sourced_by_a_relative_path_works_from_any_folder(tmp_path):
     lines = result.stdout.split()
     assert lines[0] == "shell-still-open"  # rampgame_exec runs as a child: the calling shell goes on
     assert lines[1] == str(REPO / "ros_ws" / "install" / "sumo_bridge" / "lib" / "sumo_bridge" / "sumo_bridge")
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("mode_arguments, mode", [((), "ros"), (("--mode", "direct"), "direct"),
+                                                  (("--mode=direct",), "direct")])
+def test_the_main_job_runs_in_the_mode_asked_for(tmp_path, mode_arguments, mode):
+    # README: scripts/run.sh runs the composed graph; `scripts/run.sh --seeds 1,2,3,4,5 --mode direct` the same grid
+    # in direct mode (the main job's own --graph composed must not make that bad input)
+    out = tmp_path / "sweep"
+    result = subprocess.run([str(REPO / "scripts" / "run.sh"), *mode_arguments, "--demands", "1400",
+                             "--penetrations", "0", "--duration", "10", "--jobs", "1", "--out", str(out)],
+                            capture_output=True, text=True, timeout=600)
+    assert result.returncode == 0, result.stderr[-2000:]
+    run = out / "runs" / "d1400_p0_s1"
+    assert json.loads((run / "metrics.json").read_text())["mode"] == mode
+    graph = run / "graph.json"
+    assert (json.loads(graph.read_text())["composed"] is True) if mode == "ros" else not graph.exists()
