@@ -6,7 +6,9 @@ judged equivalent, with the reason. The package's code and tests are copied to a
 runs there: its mutated copy of the package comes first on ``sys.path`` in that folder, ahead of the
 workspace's develop-mode install (which points at ``src/`` and would otherwise win), so the tests import the
 mutants. Nothing under ``src/`` is touched. Score: killed (and timed out) over the mutants not judged
-equivalent. Exit code 1 if a module scores below ``--min-score`` (default 0: report only).
+equivalent; the functions mutmut leaves alone (decorated ones: ``unreached`` in ``tests/mutation.yaml``, kept true by
+``tests/test_mutation_reach.py``) are listed beside it. Exit code 1 if a module scores below ``--min-score`` (default 0:
+report only).
 """
 
 from __future__ import annotations
@@ -84,9 +86,13 @@ def main() -> int:
         killed, counted, survivors = run_module(module, config[module])
         score = killed / counted if counted else 1.0
         failed |= score < args.min_score
+        unreached = config[module].get("unreached") or {}
+        for name, reason in unreached.items():
+            print(f"  not mutated: {name} [{reason}]")
         rows.append(f"| `{module}` | {killed + len(survivors)} | {killed} | "
-                    f"{sum(1 for s in survivors if s[2])} | {score:.0%} |")
-    print("\n| module | mutants | killed | equivalent | score |\n|---|---|---|---|---|\n" + "\n".join(rows))
+                    f"{sum(1 for s in survivors if s[2])} | {score:.0%} | {len(unreached)} |")
+    print("\n| module | mutants | killed | equivalent | score | functions not mutated (decorated) |\n"
+          "|---|---|---|---|---|---|\n" + "\n".join(rows))
     return 1 if failed else 0
 
 

@@ -29,12 +29,32 @@ modules:
   rampgame_cav/strategy/costs.py:
     tests: [test/test_strategy_equations.py, test/test_eco_term.py, test/test_strategy_properties.py,
             test/test_strategy_scenarios.py]
-    equivalent: {}
+    unreached:
+      passenger_car: "@lru_cache: loads the shipped MOVES table once, no arithmetic of its own (test_eco_term.py reads it)"
+    equivalent:
+      x_predicted__mutmut_2: a = 0 stops nothing either way (speeds are never negative, so speed + 0 < 0 is false)
+      x_predicted__mutmut_3: for 0 <= a < 1 the speed after the horizon cannot be negative (speeds are never negative)
+      x_predicted__mutmut_6: stopping exactly at the horizon's end, both branches give s - a h^2 / 2 and speed 0
+      x_predicted_fuel__mutmut_33: a stopped sample idles (MOVES mode 1) at any acceleration above braking's -2 mph/s
+      x_risk_1__mutmut_15: at equal speeds the TTC is infinite, its term 0, so (0 + headway) / 2 is headway / 2
   rampgame_cav/strategy/game.py:
     tests: [test/test_strategy_equations.py, test/test_strategy_properties.py, test/test_strategy_scenarios.py]
-    equivalent: {}
+    equivalent:
+      x_solve_cooperative__mutmut_14: under ego_leads != ego_follows, < and <= agree
+      x_solve_cooperative__mutmut_18: under ego_s != competitor_s, > and >= agree
+      x_solve_cooperative__mutmut_21: a CAV never plays a game against itself (equal ids)
   sumo_bridge/metrics.py:
     tests: [test/test_metrics_collector.py]
+    unreached:
+      observe_vehicles: "@njit kernel: not mutated yet (hand values in test_metrics_collector.py; tests/test_compiled_kernels.py checks it against its interpreted source bit for bit)"
+      step_ttc: "@njit kernel: not mutated yet (hand values in test_metrics_collector.py; tests/test_compiled_kernels.py checks it against its interpreted source bit for bit)"
+      MetricsCollector.origin: "@property: a view by vehicle id of the kernel's arrays"
+      MetricsCollector.stops: "@property: a view by vehicle id of the kernel's arrays"
+      MetricsCollector.merge_s: "@property: a view by vehicle id of the kernel's arrays"
+      MetricsCollector.max_zone_end_wait_steps: "@property: a view by vehicle id of the kernel's arrays"
+      MetricsCollector.cav_max_zone_end_wait_steps: "@property: a view by vehicle id of the kernel's arrays"
+      MetricsCollector.positions: "@property: a view by vehicle id of the kernel's arrays"
+      MetricsCollector.traces: "@property: a view by vehicle id of the kernel's arrays"
     equivalent:
       xǁMetricsCollectorǁresult__mutmut_50: with no merge the empty array's sum is 0 anyway (the guard only spares a test)
       xǁMetricsCollectorǁresult__mutmut_60: with no merge numpy's mean of an empty array is NaN anyway (the guard spares a warning)
@@ -57,6 +77,9 @@ modules:
     equivalent: {}
   sumo_bridge/radar.py:
     tests: [test/test_radar.py]
+    unreached:
+      true_targets: "@njit kernel: not mutated yet (hand values in test_radar.py; tests/test_compiled_kernels.py checks it against its interpreted source bit for bit)"
+      detected_returns: "@njit kernel: not mutated yet (hand values in test_radar.py; tests/test_compiled_kernels.py checks it against its interpreted source bit for bit)"
     equivalent:
       xǁRadarǁscan__mutmut_4: the CAV indices come as integers; numpy keeps their integer type without dtype
       xǁRadarǁscan__mutmut_6: the CAV indices come as integers; numpy keeps their integer type without dtype
@@ -98,6 +121,9 @@ modules:
     equivalent: {}
   rampgame_cav/strategy/network.py:
     tests: [test/test_policy_strategy.py]
+    unreached:
+      PolicyNetwork.observation_size: "@property: a weight matrix's shape"
+      PolicyNetwork.hidden: "@property: the weight matrices' shapes"
     equivalent:
       xǁPolicyNetworkǁload__mutmut_7: numpy's np.load refuses pickles by default (allow_pickle None is falsy too)
       xǁPolicyNetworkǁload__mutmut_9: numpy's np.load refuses pickles by default

@@ -38,6 +38,12 @@ def test_braking_to_a_stop_is_mode_0_then_idle():
     assert predicted_fuel(MOVES, 2.0, -5.0, 1.0) == pytest.approx(expected)
 
 
+def test_a_car_stopping_exactly_at_a_sample_idles_there():
+    # 2 m/s at -2 m/s^2: 2, 1.5, 1, 0.5 m/s braking (mode 0), then 0 m/s at 1 s, stopped: idle (mode 1), not braking
+    expected = 0.25 * (3.5 * _grams_per_s(0) + 0.5 * _grams_per_s(1))
+    assert predicted_fuel(MOVES, 2.0, -2.0, 1.0) == pytest.approx(expected, rel=1e-12)
+
+
 def test_eco_is_one_half_for_steady_driving_and_grows_with_fuel():
     assert eco(0.82, 0.82) == pytest.approx(0.5)
     assert eco(2 * 0.82, 0.82) == pytest.approx((1 + math.tanh(1.0)) / 2)  # 0.8808

@@ -63,6 +63,11 @@ def test_stop_before_the_end_of_the_zone():
     # 37.5 m + 2 m: 225 / 75 = 3.0 -> brake at -3
     assert stop_before_acceleration(CFG, 15.0, 39.5) == pytest.approx(-3.0)
     assert stop_before_acceleration(CFG, 15.0, 1.0) == CFG.accel_min
+    # 0.5 m of room left: 1 m/s needs 1 / 1 = 1 m/s^2 < 3 -> still no constraint; 2 m/s needs 4 -> brake at -4
+    assert stop_before_acceleration(CFG, 1.0, 2.5) == math.inf
+    assert stop_before_acceleration(CFG, 2.0, 2.5) == pytest.approx(-4.0)
+    # at the stop point itself (no room): the full braking, whatever the speed
+    assert stop_before_acceleration(CFG, 0.5, 2.0) == CFG.accel_min
 
 
 # -- Eq. 2, conflict prediction ---------------------------------------------------------
@@ -103,6 +108,10 @@ def test_prediction_is_constant_acceleration_and_stops_at_zero():
     assert predicted(0.0, 10.0, 2.0, 1.0) == pytest.approx((11.0, 12.0))
     # 2 m/s braking at -5 stops after 0.4 s, 0.4 m further
     assert predicted(0.0, 2.0, -5.0, 1.0) == pytest.approx((0.4, 0.0))
+    # braking that does not stop within the horizon: 1.5 m/s at -1 for 1 s ends at 0.5 m/s, 1.0 m further
+    assert predicted(0.0, 1.5, -1.0, 1.0) == pytest.approx((1.0, 0.5))
+    # a 3 s horizon: 5 m/s at -2 stops after 2.5 s, 25 / 4 = 6.25 m further (not 6 m at -1 m/s)
+    assert predicted(0.0, 5.0, -2.0, 3.0) == pytest.approx((6.25, 0.0))
 
 
 def test_eq4_faster_follower_branch():

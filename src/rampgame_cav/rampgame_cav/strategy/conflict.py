@@ -27,7 +27,6 @@ if TYPE_CHECKING:
     Values = float | np.ndarray
 
 
-@register_jitable
 def safe_distance(config: StrategyConfig, ego_speed: float) -> float:
     """D_safe of Eq. 2: ``safe_distance`` plus ``safe_distance_time_gap`` times the ego speed."""
     return config.safe_distance + config.safe_distance_time_gap * ego_speed
@@ -39,7 +38,6 @@ def is_potential_conflict(config: StrategyConfig, ego_speed: float, ego_length: 
     return not stays_clear(config, ego_speed, ego_length, other_distance, other_speed, other_length)
 
 
-@register_jitable
 def stays_clear(config: StrategyConfig, ego_speed: Values, ego_length: Values, other_distance: Values,
                 other_speed: Values, other_length: Values) -> bool | np.ndarray:
     """Whether the other vehicle stays out of the band around the ego for the whole horizon: floats, or numpy
@@ -119,3 +117,9 @@ def find_conflicts(config: StrategyConfig, ego: EgoState, detections: tuple[Dete
 
 def _nearest_first(d: Detection) -> tuple[float, str]:
     return abs(d.distance), d.track_id
+
+
+# compiled into the kernels that call them (numba) and registered by a call, not a decorator: mutmut mutates no
+# decorated function, and these equations are what scripts/mutation.sh must reach (tests/test_mutation_reach.py)
+register_jitable(safe_distance)
+register_jitable(stays_clear)

@@ -9,7 +9,6 @@ from numba.extending import register_jitable
 from rampgame_cav.strategy.config import StrategyConfig
 
 
-@register_jitable
 def consensus_acceleration(config: StrategyConfig, ego_s: float, ego_speed: float, target_s: float,
                            target_speed: float, target_length: float, delay: float = 0.0) -> float:
     """Eq. 1: acceleration that brings the ego to the desired gap behind a target.
@@ -25,19 +24,16 @@ def consensus_acceleration(config: StrategyConfig, ego_s: float, ego_speed: floa
     return -config.consensus_k * (spacing_error + config.consensus_gamma * (ego_speed - target_speed))
 
 
-@register_jitable
 def speed_tracking_acceleration(config: StrategyConfig, speed: float) -> float:
     """Acceleration towards the desired speed on a free road (not clamped)."""
     return config.speed_gain * (config.desired_speed - speed)
 
 
-@register_jitable
 def clamp_acceleration(config: StrategyConfig, acceleration: float) -> float:
     """Clamp to the configured range (Table 3: -5..3 m/s^2)."""
     return min(config.accel_max, max(config.accel_min, acceleration))
 
 
-@register_jitable
 def stop_before_acceleration(config: StrategyConfig, speed: float, distance: float) -> float:
     """Braking that stops the ego ``zone_end_margin`` before a point ``distance`` ahead.
 
@@ -49,3 +45,11 @@ def stop_before_acceleration(config: StrategyConfig, speed: float, distance: flo
         return config.accel_min
     needed = speed * speed / (2.0 * room)
     return -needed if needed >= config.comfortable_decel else math.inf
+
+
+# compiled into the kernels that call them (numba) and registered by a call, not a decorator: mutmut mutates no
+# decorated function, and these equations are what scripts/mutation.sh must reach (tests/test_mutation_reach.py)
+register_jitable(consensus_acceleration)
+register_jitable(speed_tracking_acceleration)
+register_jitable(clamp_acceleration)
+register_jitable(stop_before_acceleration)
