@@ -119,7 +119,6 @@ def _nearest_first(d: Detection) -> tuple[float, str]:
     return abs(d.distance), d.track_id
 
 
-# compiled into the kernels that call them (numba) and registered by a call, not a decorator: mutmut mutates no
-# decorated function, and these equations are what scripts/mutation.sh must reach (tests/test_mutation_reach.py)
+# Eq. 2 for the batch's kernels, registered by a call as consensus.py's laws are (so that mutmut reaches it)
 register_jitable(safe_distance)
 register_jitable(stays_clear)
